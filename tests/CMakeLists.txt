@@ -1,0 +1,16 @@
+# ember_test(NAME SOURCES a.cpp b.cpp LIBS ember_dem ...): one GoogleTest executable, its tests
+# registered with CTest one by one. Tests run from the test source folder's data via EMBER_SOURCE_DIR.
+function(ember_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE EMBER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             EMBER_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+foreach(dir unit/core unit/config unit/mesh unit/dem unit/io verification/dem app)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
