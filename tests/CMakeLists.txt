@@ -9,7 +9,9 @@ function(ember_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(dir unit/core unit/config unit/mesh unit/dem unit/io verification/dem app)
+set(EMBER_TEST_DIRS unit/core unit/config unit/mesh unit/dem unit/io verification/dem app
+    CACHE STRING "Test folders to build (a subset speeds up work on one module)")
+foreach(dir ${EMBER_TEST_DIRS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -1,2 +1,7 @@
-add_library(ember_dem particle_store.cpp)
-target_link_libraries(ember_dem PUBLIC ember_core ember_mesh OpenMP::OpenMP_CXX)
+add_library(ember_dem
+  particle_store.cpp
+  walls.cpp
+  dem_solver.cpp
+  insertion.cpp
+  contact/contact_model.cpp)
+target_link_libraries(ember_dem PUBLIC ember_core OpenMP::OpenMP_CXX PRIVATE fmt::fmt)

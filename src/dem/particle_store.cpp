@@ -4,7 +4,8 @@ namespace ember::dem {
 namespace {
 
 template <typename T>
-void permute_array(std::vector<T>& a, const std::vector<std::uint32_t>& order, std::vector<T>& tmp) {
+void permute_array(std::vector<T>& a, const std::vector<std::uint32_t>& order,
+                   std::vector<T>& tmp) {
   tmp.resize(a.size());
   for (std::size_t i = 0; i < order.size(); ++i) tmp[i] = a[order[i]];
   a.swap(tmp);
@@ -41,9 +42,8 @@ void ParticleStore<Dim>::reserve(std::size_t n) {
 
 template <int Dim>
 void ParticleStore<Dim>::add(std::int64_t particle_id, const Vec<Dim>& position,
-                             double particle_radius, double particle_mass,
-                             double particle_inertia, double particle_heat_capacity,
-                             double particle_temperature) {
+                             double particle_radius, double particle_mass, double particle_inertia,
+                             double particle_heat_capacity, double particle_temperature) {
   for_each_array(*this, [](auto& a) { a.push_back(0.0); });
   const std::size_t i = size() - 1;
   for (int k = 0; k < Dim; ++k) x[k][i] = position[k];

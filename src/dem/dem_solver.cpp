@@ -1,0 +1,585 @@
+#include "dem/dem_solver.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "core/error.hpp"
+
+namespace ember::dem {
+namespace {
+
+// Fixed-size blocks for sums over particles: the result does not depend on the thread count.
+constexpr std::size_t kSumBlock = 4096;
+
+template <typename F>
+double deterministic_sum(std::size_t n, F&& term) {
+  const std::size_t blocks = (n + kSumBlock - 1) / kSumBlock;
+  std::vector<double> partial(blocks, 0.0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < blocks; ++b) {
+    double s = 0;
+    const std::size_t end = std::min(n, (b + 1) * kSumBlock);
+    for (std::size_t i = b * kSumBlock; i < end; ++i) s += term(i);
+    partial[b] = s;
+  }
+  double total = 0;
+  for (double s : partial) total += s;
+  return total;
+}
+
+}  // namespace
+
+double largest_stable_time_step(double lightest_mass, double normal_stiffness) {
+  // Eq. 36 with T_s = 2 pi sqrt(m / k_n).
+  return 0.1 * 2.0 * std::numbers::pi * std::sqrt(lightest_mass / normal_stiffness);
+}
+
+DemSolver::DemSolver(const DemSettings& settings, ContactModel law, WallSet walls,
+                     ParticleStore2 particles, double start_time)
+    : settings_(settings),
+      law_(std::move(law)),
+      walls_(std::move(walls)),
+      p_(std::move(particles)),
+      time_(start_time) {
+  if (settings_.time_step <= 0) throw Error("DEM time step must be positive");
+  double r_max = 0;
+  for (double r : p_.radius) r_max = std::max(r_max, r);
+  if (settings_.cell_size < 2 * r_max + settings_.skin) {
+    throw Error(
+        fmt::format("DEM cell size {} m is smaller than the largest diameter plus the skin "
+                    "({} m)",
+                    settings_.cell_size, 2 * r_max + settings_.skin));
+  }
+
+  // Grid over the walls (and the particles, for wall-less tests), with one cell of margin.
+  Vec2 lo, hi;
+  walls_.bounds(lo, hi);
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    for (int k = 0; k < 2; ++k) {
+      lo[k] = std::min(lo[k], p_.x[k][i] - p_.radius[i]);
+      hi[k] = std::max(hi[k], p_.x[k][i] + p_.radius[i]);
+    }
+  }
+  double amplitude = 0;
+  for (const auto& w : walls_.walls) amplitude = std::max(amplitude, norm(w.oscillation_amplitude));
+  const double h = settings_.cell_size;
+  for (int k = 0; k < 2; ++k) {
+    lo[k] -= h + amplitude;
+    hi[k] += h + amplitude;
+  }
+  grid_lo_ = lo;
+  nx_ = std::max(1, static_cast<int>(std::ceil((hi[0] - lo[0]) / h)));
+  ny_ = std::max(1, static_cast<int>(std::ceil((hi[1] - lo[1]) / h)));
+  grid_hi_ = {{lo[0] + nx_ * h, lo[1] + ny_ * h}};
+
+  // Map each wall feature to the DEM cells it can reach (the wall side of the paper's search).
+  max_wall_reach_ = r_max + settings_.skin + amplitude;
+  const std::size_t ncells = static_cast<std::size_t>(nx_) * ny_;
+  std::vector<std::vector<std::uint32_t>> per_cell(ncells);
+  const auto ns = static_cast<std::uint32_t>(walls_.segments.size());
+  for (std::uint32_t f = 0; f < walls_.feature_count(); ++f) {
+    Vec2 a, b;
+    if (f < ns) {
+      a = walls_.vertices[walls_.segments[f][0]];
+      b = walls_.vertices[walls_.segments[f][1]];
+    } else {
+      a = b = walls_.vertices[f - ns];
+    }
+    const int i0 =
+        std::max(0, static_cast<int>((std::min(a[0], b[0]) - max_wall_reach_ - lo[0]) / h));
+    const int i1 =
+        std::min(nx_ - 1, static_cast<int>((std::max(a[0], b[0]) + max_wall_reach_ - lo[0]) / h));
+    const int j0 =
+        std::max(0, static_cast<int>((std::min(a[1], b[1]) - max_wall_reach_ - lo[1]) / h));
+    const int j1 =
+        std::min(ny_ - 1, static_cast<int>((std::max(a[1], b[1]) + max_wall_reach_ - lo[1]) / h));
+    for (int j = j0; j <= j1; ++j) {
+      for (int i = i0; i <= i1; ++i) {
+        // Keep the cell only if the feature passes within reach of the cell's box.
+        const Vec2 centre{{lo[0] + (i + 0.5) * h, lo[1] + (j + 0.5) * h}};
+        if (distance_to_segment(a, b, centre) <= max_wall_reach_ + h * std::numbers::sqrt2 / 2) {
+          per_cell[static_cast<std::size_t>(j) * nx_ + i].push_back(f);
+        }
+      }
+    }
+  }
+  wall_cell_offsets_.assign(ncells + 1, 0);
+  for (std::size_t c = 0; c < ncells; ++c) {
+    wall_cell_offsets_[c + 1] =
+        wall_cell_offsets_[c] + static_cast<std::uint32_t>(per_cell[c].size());
+  }
+  wall_cell_features_.reserve(wall_cell_offsets_[ncells]);
+  for (const auto& list : per_cell) {
+    wall_cell_features_.insert(wall_cell_features_.end(), list.begin(), list.end());
+  }
+
+  const std::size_t nw = walls_.walls.size();
+  wall_shift_.assign(nw, {});
+  wall_velocity_.assign(nw, {});
+  wall_shift_ref_.assign(nw, {});
+  wall_heat_rate_.assign(nw, 0.0);
+  feature_heat_rate_.assign(walls_.feature_count(), 0.0);
+  update_walls(time_);
+  rebuild();
+  compute_loads();
+}
+
+void DemSolver::particles_changed() { rebuild_needed_ = true; }
+
+void DemSolver::update_walls(double t) {
+  for (std::size_t w = 0; w < walls_.walls.size(); ++w) {
+    wall_shift_[w] = walls_.walls[w].displacement(t);
+    wall_velocity_[w] = walls_.walls[w].velocity(t);
+  }
+}
+
+double DemSolver::kinetic_energy() const {
+  return deterministic_sum(p_.size(), [this](std::size_t i) {
+    const double v2 = p_.v[0][i] * p_.v[0][i] + p_.v[1][i] * p_.v[1][i];
+    return 0.5 * p_.mass[i] * v2 + 0.5 * p_.inertia[i] * p_.omega[i] * p_.omega[i];
+  });
+}
+
+void DemSolver::step() {
+  const double dt = settings_.time_step;
+  const auto n = static_cast<std::ptrdiff_t>(p_.size());
+  const bool any_frozen = !frozen.empty();
+  double* x = p_.x[0].data();
+  double* y = p_.x[1].data();
+  double* vx = p_.v[0].data();
+  double* vy = p_.v[1].data();
+  double* w = p_.omega.data();
+  const double* fx = p_.force[0].data();
+  const double* fy = p_.force[1].data();
+  const double* tq = p_.torque.data();
+  const double* m = p_.mass.data();
+  const double* inertia = p_.inertia.data();
+  const double* xr = x_ref_[0].data();
+  const double* yr = x_ref_[1].data();
+
+  // Half kick and drift; the largest displacement since the last rebuild decides the next one.
+  double max_d2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : max_d2)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    if (any_frozen && frozen[i]) continue;
+    const double h = 0.5 * dt / m[i];
+    vx[i] += h * fx[i];
+    vy[i] += h * fy[i];
+    w[i] += 0.5 * dt * tq[i] / inertia[i];
+    x[i] += dt * vx[i];
+    y[i] += dt * vy[i];
+    const double dx = x[i] - xr[i];
+    const double dy = y[i] - yr[i];
+    max_d2 = std::max(max_d2, dx * dx + dy * dy);
+  }
+
+  time_ += dt;
+  ++step_count_;
+  update_walls(time_);
+  double max_wall = 0;
+  for (std::size_t k = 0; k < wall_shift_.size(); ++k) {
+    max_wall = std::max(max_wall, norm(wall_shift_[k] - wall_shift_ref_[k]));
+  }
+  if (rebuild_needed_ || std::sqrt(max_d2) + max_wall > 0.5 * settings_.skin) rebuild();
+
+  compute_loads();
+
+  // Second half kick and Eq. 13 for the temperature.
+  double* vx2 = p_.v[0].data();
+  double* vy2 = p_.v[1].data();
+  double* w2 = p_.omega.data();
+  const double* fx2 = p_.force[0].data();
+  const double* fy2 = p_.force[1].data();
+  const double* tq2 = p_.torque.data();
+  const double* m2 = p_.mass.data();
+  const double* in2 = p_.inertia.data();
+  double* temp = p_.temperature.data();
+  const double* q = p_.heat_rate.data();
+  const double* qext = p_.external_heat_rate.data();
+  const double* cap = p_.heat_capacity.data();
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    if (any_frozen && frozen[i]) continue;
+    const double h = 0.5 * dt / m2[i];
+    vx2[i] += h * fx2[i];
+    vy2[i] += h * fy2[i];
+    w2[i] += 0.5 * dt * tq2[i] / in2[i];
+    temp[i] += dt * (q[i] + qext[i]) / cap[i];
+  }
+  if (any_frozen) {
+    // Held particles still exchange heat.
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      if (frozen[i]) temp[i] += dt * (q[i] + qext[i]) / cap[i];
+    }
+  }
+}
+
+void DemSolver::rebuild() {
+  const std::size_t n = p_.size();
+  // Keep the histories of the pairs in contact, keyed by particle ids (the smaller id first,
+  // the history in its frame), so that they survive the re-sort.
+  old_pairs_.clear();
+  old_walls_.clear();
+  if (!nbr_offsets_.empty()) {
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::uint32_t k = nbr_offsets_[i]; k < nbr_offsets_[i + 1]; ++k) {
+        if (nbr_tx_[k] == 0 && nbr_ty_[k] == 0 && nbr_roll_[k] == 0) continue;
+        const std::int64_t a = p_.id[i];
+        const std::int64_t b = p_.id[nbr_partner_[k]];
+        const double s = a < b ? 1.0 : -1.0;
+        old_pairs_.push_back(
+            {std::min(a, b), std::max(a, b), s * nbr_tx_[k], s * nbr_ty_[k], s * nbr_roll_[k]});
+      }
+      for (std::uint32_t k = wall_offsets_[i]; k < wall_offsets_[i + 1]; ++k) {
+        if (wall_tx_[k] == 0 && wall_ty_[k] == 0 && wall_roll_[k] == 0) continue;
+        old_walls_.push_back({p_.id[i], wall_feature_[k], wall_tx_[k], wall_ty_[k], wall_roll_[k]});
+      }
+    }
+    std::sort(old_pairs_.begin(), old_pairs_.end());
+    std::sort(old_walls_.begin(), old_walls_.end());
+  }
+
+  sort_particles_by_cell();
+  build_neighbour_list();
+  build_wall_candidates();
+
+  // Restore the histories of the pairs still listed.
+  const auto np = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < np; ++i) {
+    if (!old_pairs_.empty()) {
+      for (std::uint32_t k = nbr_offsets_[i]; k < nbr_offsets_[i + 1]; ++k) {
+        const std::int64_t a = p_.id[i];
+        const std::int64_t b = p_.id[nbr_partner_[k]];
+        const PairRecord key{std::min(a, b), std::max(a, b), 0, 0, 0};
+        const auto it = std::lower_bound(old_pairs_.begin(), old_pairs_.end(), key);
+        if (it != old_pairs_.end() && it->a == key.a && it->b == key.b) {
+          const double s = a < b ? 1.0 : -1.0;
+          nbr_tx_[k] = s * it->tx;
+          nbr_ty_[k] = s * it->ty;
+          nbr_roll_[k] = s * it->roll;
+        }
+      }
+    }
+    if (!old_walls_.empty()) {
+      for (std::uint32_t k = wall_offsets_[i]; k < wall_offsets_[i + 1]; ++k) {
+        const PairRecord key{p_.id[i], wall_feature_[k], 0, 0, 0};
+        const auto it = std::lower_bound(old_walls_.begin(), old_walls_.end(), key);
+        if (it != old_walls_.end() && it->a == key.a && it->b == key.b) {
+          wall_tx_[k] = it->tx;
+          wall_ty_[k] = it->ty;
+          wall_roll_[k] = it->roll;
+        }
+      }
+    }
+  }
+
+  for (int k = 0; k < 2; ++k) x_ref_[k] = p_.x[k];
+  wall_shift_ref_ = wall_shift_;
+  rebuild_needed_ = false;
+  ++stats_.rebuilds;
+}
+
+void DemSolver::sort_particles_by_cell() {
+  const std::size_t n = p_.size();
+  const double h = settings_.cell_size;
+  particle_cell_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double px = p_.x[0][i];
+    const double py = p_.x[1][i];
+    if (!(px >= grid_lo_[0] && px < grid_hi_[0] && py >= grid_lo_[1] && py < grid_hi_[1])) {
+      throw RunError(fmt::format(
+          "particle {} left the domain at t = {:.6g} s (step {}): position ({:.6g}, {:.6g}) m, "
+          "velocity ({:.6g}, {:.6g}) m/s; likely causes: a time step too large for the stiffness, "
+          "or a gap in the walls",
+          p_.id[i], time_, step_count_, px, py, p_.v[0][i], p_.v[1][i]));
+    }
+    const auto cx = static_cast<std::uint32_t>((px - grid_lo_[0]) / h);
+    const auto cy = static_cast<std::uint32_t>((py - grid_lo_[1]) / h);
+    particle_cell_[i] = cy * static_cast<std::uint32_t>(nx_) + cx;
+  }
+  // Counting sort by cell: stable, so the order within a cell is deterministic.
+  const std::size_t ncells = static_cast<std::size_t>(nx_) * ny_;
+  cell_start_.assign(ncells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) ++cell_start_[particle_cell_[i] + 1];
+  for (std::size_t c = 0; c < ncells; ++c) cell_start_[c + 1] += cell_start_[c];
+  order_.resize(n);
+  std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i)
+    order_[fill[particle_cell_[i]]++] = static_cast<std::uint32_t>(i);
+  p_.permute(order_);
+  if (!frozen.empty()) {
+    std::vector<std::uint8_t> f(n);
+    for (std::size_t i = 0; i < n; ++i) f[i] = frozen[order_[i]];
+    frozen.swap(f);
+  }
+  std::vector<std::uint32_t> cells(n);
+  for (std::size_t i = 0; i < n; ++i) cells[i] = particle_cell_[order_[i]];
+  particle_cell_.swap(cells);
+}
+
+void DemSolver::build_neighbour_list() {
+  const std::size_t n = p_.size();
+  const double skin = settings_.skin;
+  const double* x = p_.x[0].data();
+  const double* y = p_.x[1].data();
+  const double* r = p_.radius.data();
+  // Half stencil: the own cell (partners after i) and four of the eight neighbours.
+  static constexpr int kStencil[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};
+
+  auto visit = [&](std::size_t i, auto&& emit) {
+    const std::uint32_t c = particle_cell_[i];
+    const int cx = static_cast<int>(c % static_cast<std::uint32_t>(nx_));
+    const int cy = static_cast<int>(c / static_cast<std::uint32_t>(nx_));
+    auto scan = [&](std::uint32_t begin, std::uint32_t end) {
+      for (std::uint32_t j = begin; j < end; ++j) {
+        const double dx = x[j] - x[i];
+        const double dy = y[j] - y[i];
+        const double cut = r[i] + r[j] + skin;
+        if (dx * dx + dy * dy < cut * cut) emit(j);
+      }
+    };
+    scan(static_cast<std::uint32_t>(i) + 1, cell_start_[c + 1]);
+    for (const auto& s : kStencil) {
+      const int ox = cx + s[0];
+      const int oy = cy + s[1];
+      if (ox < 0 || ox >= nx_ || oy < 0 || oy >= ny_) continue;
+      const std::size_t o = static_cast<std::size_t>(oy) * nx_ + ox;
+      scan(cell_start_[o], cell_start_[o + 1]);
+    }
+  };
+
+  nbr_offsets_.assign(n + 1, 0);
+  const auto np = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < np; ++i) {
+    std::uint32_t count = 0;
+    visit(static_cast<std::size_t>(i), [&](std::uint32_t) { ++count; });
+    nbr_offsets_[i + 1] = count;
+  }
+  for (std::size_t i = 0; i < n; ++i) nbr_offsets_[i + 1] += nbr_offsets_[i];
+  const std::size_t entries = nbr_offsets_[n];
+  nbr_partner_.resize(entries);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < np; ++i) {
+    std::uint32_t k = nbr_offsets_[i];
+    visit(static_cast<std::size_t>(i), [&](std::uint32_t j) { nbr_partner_[k++] = j; });
+  }
+  for (auto* a :
+       {&nbr_tx_, &nbr_ty_, &nbr_roll_, &slot_fx_, &slot_fy_, &slot_torque_, &slot_heat_}) {
+    a->assign(entries, 0.0);
+  }
+
+  // Reverse lists: for each particle, the entries where it is the partner, in entry order.
+  rev_offsets_.assign(n + 1, 0);
+  for (std::size_t k = 0; k < entries; ++k) ++rev_offsets_[nbr_partner_[k] + 1];
+  for (std::size_t i = 0; i < n; ++i) rev_offsets_[i + 1] += rev_offsets_[i];
+  rev_entries_.resize(entries);
+  std::vector<std::uint32_t> fill(rev_offsets_.begin(), rev_offsets_.end() - 1);
+  for (std::size_t k = 0; k < entries; ++k) {
+    rev_entries_[fill[nbr_partner_[k]]++] = static_cast<std::uint32_t>(k);
+  }
+  stats_.neighbour_pairs = static_cast<std::int64_t>(entries);
+}
+
+void DemSolver::build_wall_candidates() {
+  const std::size_t n = p_.size();
+  const auto ns = static_cast<std::uint32_t>(walls_.segments.size());
+  auto visit = [&](std::size_t i, auto&& emit) {
+    const Vec2 pos = p_.position(i);
+    const double reach = p_.radius[i] + settings_.skin;
+    const std::uint32_t c = particle_cell_[i];
+    for (std::uint32_t k = wall_cell_offsets_[c]; k < wall_cell_offsets_[c + 1]; ++k) {
+      const std::uint32_t f = wall_cell_features_[k];
+      const Vec2 shift = wall_shift_[walls_.feature_wall(f)];
+      double d;
+      if (f < ns) {
+        d = distance_to_segment(walls_.vertices[walls_.segments[f][0]] + shift,
+                                walls_.vertices[walls_.segments[f][1]] + shift, pos);
+      } else {
+        d = norm(walls_.vertices[f - ns] + shift - pos);
+      }
+      if (d < reach) emit(f);
+    }
+  };
+  wall_offsets_.assign(n + 1, 0);
+  const auto np = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < np; ++i) {
+    std::uint32_t count = 0;
+    visit(static_cast<std::size_t>(i), [&](std::uint32_t) { ++count; });
+    wall_offsets_[i + 1] = count;
+  }
+  for (std::size_t i = 0; i < n; ++i) wall_offsets_[i + 1] += wall_offsets_[i];
+  const std::size_t entries = wall_offsets_[n];
+  wall_feature_.resize(entries);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < np; ++i) {
+    std::uint32_t k = wall_offsets_[i];
+    visit(static_cast<std::size_t>(i), [&](std::uint32_t f) { wall_feature_[k++] = f; });
+  }
+  for (auto* a : {&wall_tx_, &wall_ty_, &wall_roll_, &wall_heat_}) a->assign(entries, 0.0);
+}
+
+void DemSolver::compute_loads() {
+  std::visit([this](const auto& law) { compute_loads_with(law); }, law_);
+}
+
+template <typename Law>
+void DemSolver::compute_loads_with(const Law& law) {
+  const double dt = settings_.time_step;
+  const double k_pp = settings_.particle_conductivity;
+  const double k_pw = settings_.wall_conductivity;
+  const Vec2 g = settings_.gravity;
+  const auto n = static_cast<std::ptrdiff_t>(p_.size());
+  std::int64_t pp_contacts = 0;
+  std::int64_t pw_contacts = 0;
+
+  // Pass 1: each particle's own list entries (partner's share to the entry slots) and walls.
+#pragma omp parallel for schedule(static) reduction(+ : pp_contacts, pw_contacts)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const Vec2 xi = p_.position(static_cast<std::size_t>(i));
+    const Vec2 vi = p_.velocity(static_cast<std::size_t>(i));
+    const double wi = p_.omega[i];
+    const double ri = p_.radius[i];
+    const double mi = p_.mass[i];
+    const double ti = p_.temperature[i];
+    const double ii_roll = p_.inertia[i] + mi * ri * ri;
+    Vec2 f{};
+    double torque = 0;
+    double heat = 0;
+
+    for (std::uint32_t k = nbr_offsets_[i]; k < nbr_offsets_[i + 1]; ++k) {
+      const std::uint32_t j = nbr_partner_[k];
+      const Vec2 d{{p_.x[0][j] - xi[0], p_.x[1][j] - xi[1]}};
+      const double d2 = dot(d, d);
+      const double rj = p_.radius[j];
+      const double rsum = ri + rj;
+      if (d2 >= rsum * rsum) {
+        nbr_tx_[k] = nbr_ty_[k] = nbr_roll_[k] = 0;
+        slot_fx_[k] = slot_fy_[k] = slot_torque_[k] = slot_heat_[k] = 0;
+        continue;
+      }
+      ++pp_contacts;
+      const double dist = std::sqrt(d2);
+      const Vec2 nrm = (1.0 / dist) * d;
+      // Eq. 12: L is the distance from each centre to the contact plane.
+      const double li = (d2 + ri * ri - rj * rj) / (2.0 * dist);
+      const double lj = dist - li;
+      const double mj = p_.mass[j];
+      const Vec2 vj{{p_.v[0][j], p_.v[1][j]}};
+      const double wj = p_.omega[j];
+      ContactInput in;
+      in.normal = nrm;
+      in.overlap = rsum - dist;
+      in.relative_velocity = (vi + cross(wi, li * nrm)) - (vj + cross(wj, -lj * nrm));
+      in.relative_omega = wi - wj;
+      in.effective_mass = mi * mj / (mi + mj);
+      const double ij_roll = p_.inertia[j] + mj * rj * rj;
+      in.rolling_inertia = 1.0 / (1.0 / ii_roll + 1.0 / ij_roll);  // Ai et al. 2011, Eq. 18
+      in.time_step = dt;
+      ContactHistory h{{{nbr_tx_[k], nbr_ty_[k]}}, nbr_roll_[k]};
+      const ContactOutput out = law(in, h);
+      nbr_tx_[k] = h.tangential_displacement[0];
+      nbr_ty_[k] = h.tangential_displacement[1];
+      nbr_roll_[k] = h.rolling_angle;
+      const Vec2 fc = out.normal_force + out.tangential_force;
+      f += fc;
+      torque += cross(li * nrm, out.tangential_force) + out.rolling_torque;  // Eq. 12 + Eq. 7
+      // Eqs. 14-15: H = 2 a k with the radius a of the circle where the two spheres intersect.
+      const double a2 = std::max(ri * ri - li * li, 0.0);
+      const double q = 2.0 * std::sqrt(a2) * k_pp * (p_.temperature[j] - ti);
+      heat += q;
+      slot_fx_[k] = -fc[0];
+      slot_fy_[k] = -fc[1];
+      slot_torque_[k] = cross(-lj * nrm, -1.0 * out.tangential_force) - out.rolling_torque;
+      slot_heat_[k] = -q;
+    }
+
+    for (std::uint32_t k = wall_offsets_[i]; k < wall_offsets_[i + 1]; ++k) {
+      const std::uint32_t feature = wall_feature_[k];
+      const std::uint32_t wall = walls_.feature_wall(feature);
+      Vec2 c;
+      bool touching = walls_.closest_point(feature, xi, wall_shift_[wall], c);
+      Vec2 d{};
+      double d2 = 0;
+      if (touching) {
+        d = c - xi;
+        d2 = dot(d, d);
+        touching = d2 < ri * ri && d2 > 0;
+      }
+      if (!touching) {
+        wall_tx_[k] = wall_ty_[k] = wall_roll_[k] = wall_heat_[k] = 0;
+        continue;
+      }
+      ++pw_contacts;
+      const double dist = std::sqrt(d2);
+      const Vec2 nrm = (1.0 / dist) * d;
+      ContactInput in;
+      in.normal = nrm;
+      in.overlap = ri - dist;
+      in.relative_velocity = vi + cross(wi, dist * nrm) - wall_velocity_[wall];
+      in.relative_omega = wi;
+      in.effective_mass = mi;
+      in.rolling_inertia = ii_roll;
+      in.time_step = dt;
+      ContactHistory h{{{wall_tx_[k], wall_ty_[k]}}, wall_roll_[k]};
+      const ContactOutput out = law(in, h);
+      wall_tx_[k] = h.tangential_displacement[0];
+      wall_ty_[k] = h.tangential_displacement[1];
+      wall_roll_[k] = h.rolling_angle;
+      f += out.normal_force + out.tangential_force;
+      torque += cross(dist * nrm, out.tangential_force) + out.rolling_torque;
+      // Eqs. 16-17: sphere against a plane, contact radius a^2 = r^2 - dist^2.
+      const WallProperties& wp = walls_.walls[wall];
+      double q = 0;
+      if (!wp.adiabatic) q = 2.0 * std::sqrt(ri * ri - d2) * k_pw * (wp.temperature - ti);
+      wall_heat_[k] = q;
+      heat += q;
+    }
+
+    p_.force[0][i] = f[0];
+    p_.force[1][i] = f[1];
+    p_.torque[i] = torque;
+    p_.heat_rate[i] = heat;
+  }
+
+  // Pass 2: the partner shares, in entry order, then body and external loads.
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    double fx = p_.force[0][i];
+    double fy = p_.force[1][i];
+    double torque = p_.torque[i];
+    double heat = p_.heat_rate[i];
+    for (std::uint32_t r = rev_offsets_[i]; r < rev_offsets_[i + 1]; ++r) {
+      const std::uint32_t k = rev_entries_[r];
+      fx += slot_fx_[k];
+      fy += slot_fy_[k];
+      torque += slot_torque_[k];
+      heat += slot_heat_[k];
+    }
+    // Eq. 1: gravity and the loads from the gas (drag, buoyancy) held over the sub-steps.
+    p_.force[0][i] = fx + p_.mass[i] * g[0] + p_.external_force[0][i];
+    p_.force[1][i] = fy + p_.mass[i] * g[1] + p_.external_force[1][i];
+    p_.torque[i] = torque;
+    p_.heat_rate[i] = heat;
+  }
+
+  // Heat from each wall, summed in particle order (deterministic).
+  std::fill(wall_heat_rate_.begin(), wall_heat_rate_.end(), 0.0);
+  std::fill(feature_heat_rate_.begin(), feature_heat_rate_.end(), 0.0);
+  for (std::size_t k = 0; k < wall_feature_.size(); ++k) {
+    if (wall_heat_[k] == 0) continue;
+    const std::uint32_t feature = wall_feature_[k];
+    feature_heat_rate_[feature] += wall_heat_[k];
+    wall_heat_rate_[walls_.feature_wall(feature)] += wall_heat_[k];
+  }
+  stats_.particle_contacts = pp_contacts;
+  stats_.wall_contacts = pw_contacts;
+}
+
+}  // namespace ember::dem

@@ -1,0 +1,139 @@
+// The particle engine: soft-sphere DEM with contact heat conduction (Eqs. 1-17 of the paper).
+//
+// Time integration is velocity Verlet (half kick, drift, loads, half kick): explicit as in the
+// paper, second order for the conservative part, one load evaluation per step, and the scheme
+// LAMMPS uses, so the two can be compared step for step. Temperatures advance by explicit Euler
+// (Eq. 13) with the heat rates of the same load evaluation.
+//
+// Neighbours: a linked-cell grid (the paper's DEM cells) gives a half Verlet list with a skin,
+// rebuilt only when some particle (or a moving wall) has moved more than half the skin since the
+// last build. At each rebuild the particles are re-sorted by cell so that neighbours sit close in
+// memory; contact histories follow their pair by particle id.
+//
+// Determinism: every particle's loads are summed by one thread in a fixed order (its own list
+// entries, then the entries where it is the partner, then its walls), so results are
+// bit-identical whatever the number of OpenMP threads.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "dem/contact/contact_model.hpp"
+#include "dem/particle_store.hpp"
+#include "dem/walls.hpp"
+
+namespace ember::dem {
+
+struct DemSettings {
+  double time_step = 0;              // [s]
+  double skin = 0;                   // Verlet skin [m]
+  double cell_size = 0;              // DEM cell edge [m]; >= largest diameter + skin
+  Vec2 gravity{};                    // [m/s2]
+  double particle_conductivity = 0;  // k_pp of Eq. 15 [W/m/K]
+  double wall_conductivity = 0;      // k_pw of Eq. 17 [W/m/K]
+};
+
+struct DemStatistics {
+  std::int64_t rebuilds = 0;
+  std::int64_t particle_contacts = 0;  // in the last step
+  std::int64_t wall_contacts = 0;      // in the last step
+  std::int64_t neighbour_pairs = 0;    // half-list entries at the last rebuild
+};
+
+// Eq. 36: the DEM step must be at most a tenth of the oscillation period T_s = 2 pi sqrt(m/k_n)
+// of the lightest particle. Returns that largest allowed step.
+double largest_stable_time_step(double lightest_mass, double normal_stiffness);
+
+class DemSolver {
+ public:
+  DemSolver(const DemSettings& settings, ContactModel law, WallSet walls, ParticleStore2 particles,
+            double start_time = 0.0);
+
+  // One DEM step of settings.time_step.
+  void step();
+  void advance(std::int64_t steps) {
+    for (std::int64_t s = 0; s < steps; ++s) step();
+  }
+
+  [[nodiscard]] double time() const { return time_; }
+  [[nodiscard]] std::int64_t step_count() const { return step_count_; }
+  [[nodiscard]] const ParticleStore2& particles() const { return p_; }
+  // Writable access (external loads, held particles in tests). Moving or resizing particles
+  // through it needs a call to particles_changed() before the next step.
+  [[nodiscard]] ParticleStore2& particles() { return p_; }
+  void particles_changed();
+  [[nodiscard]] const WallSet& walls() const { return walls_; }
+  [[nodiscard]] const DemSettings& settings() const { return settings_; }
+  [[nodiscard]] const DemStatistics& statistics() const { return stats_; }
+
+  // Heat flow from wall w into the particles during the last step [W] (Eqs. 16-17, summed).
+  [[nodiscard]] double wall_heat_rate(std::size_t w) const { return wall_heat_rate_[w]; }
+  // The same per wall feature (segment or vertex; see WallSet), for binning around a tube.
+  [[nodiscard]] const std::vector<double>& feature_heat_rate() const { return feature_heat_rate_; }
+
+  // Translational plus rotational kinetic energy of all particles [J].
+  [[nodiscard]] double kinetic_energy() const;
+
+  // Velocity changes of the integrator are applied to these particles only when the flag is 1
+  // (tests hold particles in place). Empty: all move.
+  std::vector<std::uint8_t> frozen;
+
+ private:
+  void rebuild();
+  void sort_particles_by_cell();
+  void build_neighbour_list();
+  void build_wall_candidates();
+  void compute_loads();
+  template <typename Law>
+  void compute_loads_with(const Law& law);
+  void update_walls(double t);
+
+  DemSettings settings_;
+  ContactModel law_;
+  WallSet walls_;
+  ParticleStore2 p_;
+  double time_ = 0;
+  std::int64_t step_count_ = 0;
+  DemStatistics stats_;
+  bool rebuild_needed_ = true;
+
+  // Linked-cell grid.
+  Vec2 grid_lo_{}, grid_hi_{};
+  int nx_ = 0, ny_ = 0;
+  std::vector<std::uint32_t> particle_cell_;
+  std::vector<std::uint32_t>
+      cell_start_;  // particles of cell c: [cell_start_[c], cell_start_[c+1])
+  std::vector<std::uint32_t> wall_cell_offsets_, wall_cell_features_;  // features near each cell
+
+  // Half neighbour list (CSR by particle) with the contact history and the partner's share of
+  // the loads per entry.
+  std::vector<std::uint32_t> nbr_offsets_, nbr_partner_;
+  std::vector<double> nbr_tx_, nbr_ty_, nbr_roll_;
+  std::vector<double> slot_fx_, slot_fy_, slot_torque_, slot_heat_;
+  std::vector<std::uint32_t> rev_offsets_, rev_entries_;  // entries where a particle is the partner
+
+  // Wall candidates per particle (CSR), with history and heat per entry.
+  std::vector<std::uint32_t> wall_offsets_, wall_feature_;
+  std::vector<double> wall_tx_, wall_ty_, wall_roll_, wall_heat_;
+
+  // Positions and wall shifts at the last rebuild, for the skin criterion.
+  std::vector<double> x_ref_[2];
+  std::vector<Vec2> wall_shift_ref_;
+  std::vector<Vec2> wall_shift_, wall_velocity_;
+  double max_wall_reach_ = 0;
+
+  std::vector<double> wall_heat_rate_, feature_heat_rate_;
+
+  // Reused buffers (no allocation per step).
+  struct PairRecord {
+    std::int64_t a, b;
+    double tx, ty, roll;
+    friend bool operator<(const PairRecord& l, const PairRecord& r) {
+      return l.a != r.a ? l.a < r.a : l.b < r.b;
+    }
+  };
+  std::vector<PairRecord> old_pairs_, old_walls_;
+  std::vector<std::uint32_t> order_;
+};
+
+}  // namespace ember::dem

@@ -1,0 +1,103 @@
+// The neighbour search (cells + Verlet lists with a skin) must find every contact, and the
+// threads must not change the results.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+
+#include "dem_test_util.hpp"
+
+namespace ember::dem {
+namespace {
+
+// A closed box [0, w] x [0, h] as one wall.
+WallSet box(double w, double h) {
+  WallSet walls;
+  walls.vertices = {{{0, 0}}, {{w, 0}}, {{w, h}}, {{0, h}}};
+  WallProperties props;
+  props.name = "box";
+  walls.add_wall(props, {{0, 1}, {1, 2}, {2, 3}, {3, 0}});
+  walls.finalize();
+  return walls;
+}
+
+DemSolver falling_bed(std::int64_t count) {
+  const double w = 0.03, h = 0.06;
+  WallSet walls = box(w, h);
+  std::vector<std::array<Vec2, 2>> domain;
+  for (const auto& s : walls.segments)
+    domain.push_back({walls.vertices[s[0]], walls.vertices[s[1]]});
+  ParticleStore2 p;
+  ParticleMaterial mat{test::kRadius, test::kDensity, 800, 273};
+  insert_random(p, count, mat, {{{0, 0}}, {{w, h}}}, walls, domain, 7);
+  // Random velocities so that the lists are rebuilt often and contacts come and go.
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.v[0][i] = 0.3 * std::sin(1.7 * static_cast<double>(i));
+    p.v[1][i] = 0.3 * std::cos(2.3 * static_cast<double>(i));
+    p.temperature[i] = 273 + 100 * (p.x[1][i] / h);
+  }
+  return DemSolver(test::settings(5e-6, {{0, -9.81}}),
+                   LinearSpringDashpot(test::contact(0.9, 0.3, 5e-5)), std::move(walls),
+                   std::move(p));
+}
+
+// Brute force over all pairs gives the contact count that the lists must reproduce.
+TEST(NeighbourSearch, FindsEveryContactAfterManyRebuilds) {
+  DemSolver s = falling_bed(600);
+  for (int block = 0; block < 10; ++block) {
+    s.advance(500);
+    const auto& p = s.particles();
+    std::int64_t brute = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      for (std::size_t j = i + 1; j < p.size(); ++j) {
+        const double dx = p.x[0][i] - p.x[0][j], dy = p.x[1][i] - p.x[1][j];
+        const double rs = p.radius[i] + p.radius[j];
+        if (dx * dx + dy * dy < rs * rs) ++brute;
+      }
+    }
+    EXPECT_EQ(s.statistics().particle_contacts, brute) << "after step " << s.step_count();
+  }
+  EXPECT_GT(s.statistics().rebuilds, 10);
+  EXPECT_LT(s.statistics().rebuilds, s.step_count());
+}
+
+// Results are bit-identical on 1 and 2 threads (each particle's loads summed in a fixed order).
+TEST(NeighbourSearch, BitIdenticalOnOneAndTwoThreads) {
+  auto run = [](int threads) {
+    omp_set_num_threads(threads);
+    DemSolver s = falling_bed(900);
+    s.advance(3000);
+    return s.particles();
+  };
+  const int saved = omp_get_max_threads();
+  const ParticleStore2 a = run(1);
+  const ParticleStore2 b = run(2);
+  omp_set_num_threads(saved);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a.id, b.id);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_EQ(a.x[k], b.x[k]);
+    EXPECT_EQ(a.v[k], b.v[k]);
+  }
+  EXPECT_EQ(a.omega, b.omega);
+  EXPECT_EQ(a.temperature, b.temperature);
+}
+
+// Total energy of the bed (particle enthalpy) only changes through walls: with adiabatic walls,
+// contact conduction conserves sum C T to round-off.
+TEST(NeighbourSearch, ContactConductionConservesEnthalpy) {
+  DemSolver s = falling_bed(800);
+  auto enthalpy = [&] {
+    double e = 0;
+    for (std::size_t i = 0; i < s.particles().size(); ++i) {
+      e += s.particles().heat_capacity[i] * s.particles().temperature[i];
+    }
+    return e;
+  };
+  const double before = enthalpy();
+  s.advance(4000);
+  EXPECT_NEAR(enthalpy(), before, 1e-12 * before);
+}
+
+}  // namespace
+}  // namespace ember::dem
