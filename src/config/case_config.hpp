@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,6 +15,7 @@ namespace ember::config {
 
 struct MeshConfig {
   std::filesystem::path file;  // .geo (meshed through the Gmsh API) or .msh; absolute
+  std::map<std::string, double> parameters;  // Gmsh .geo parameters (name -> number)
 };
 
 // A DEM wall: the boundary faces of one mesh patch (Gmsh physical group).
@@ -91,5 +93,9 @@ struct CaseConfig {
 // Reads, checks against the schema and returns the case. Throws ember::InputError with a message
 // naming the file, the line, the key path, the value and what is allowed.
 CaseConfig load_case(const std::filesystem::path& file);
+
+// The case with every default filled in, as YAML text (for the run log). load_case() of this text
+// gives the same case back.
+std::string resolved_yaml(const CaseConfig& config);
 
 }  // namespace ember::config

@@ -1,7 +1,9 @@
 add_library(ember_dem
   particle_store.cpp
   walls.cpp
+  walls_from_mesh.cpp
   dem_solver.cpp
   insertion.cpp
   contact/contact_model.cpp)
-target_link_libraries(ember_dem PUBLIC ember_core OpenMP::OpenMP_CXX PRIVATE fmt::fmt)
+# dem sees the mesh's boundary faces only (walls_from_mesh); it never includes cfd.
+target_link_libraries(ember_dem PUBLIC ember_core ember_mesh OpenMP::OpenMP_CXX PRIVATE fmt::fmt)

@@ -98,13 +98,17 @@ SettleResult settle(DemSolver& solver, double threshold, double max_time, std::i
   SettleResult result;
   const double start = solver.time();
   const auto n = static_cast<double>(std::max<std::size_t>(1, solver.particles().size()));
+  // "Falls below": freshly inserted particles start at rest, so the energy must first have
+  // risen above the threshold (the fall) before its drop counts as settled.
+  double peak = solver.kinetic_energy() / n;
   while (true) {
     solver.advance(check_every);
     result.steps += check_every;
     result.time = solver.time() - start;
     result.mean_kinetic_energy = solver.kinetic_energy() / n;
     if (progress) progress(result);
-    if (result.mean_kinetic_energy < threshold) {
+    peak = std::max(peak, result.mean_kinetic_energy);
+    if (result.mean_kinetic_energy < threshold && peak >= threshold) {
       result.settled = true;
       return result;
     }

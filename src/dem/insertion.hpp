@@ -43,7 +43,8 @@ struct SettleResult {
   std::int64_t steps = 0;
 };
 
-// Steps `solver` until the mean kinetic energy per particle falls below `threshold`, checking
+// Steps `solver` until the mean kinetic energy per particle falls below `threshold` (having been
+// above it: the particles must first fall), checking
 // every `check_every` steps, or until `max_time` has passed. `progress` is called at each check.
 SettleResult settle(DemSolver& solver, double threshold, double max_time,
                     std::int64_t check_every = 200,

@@ -1,3 +1,5 @@
-# Placeholder until the Gmsh reader lands.
-add_library(ember_mesh INTERFACE)
-target_link_libraries(ember_mesh INTERFACE ember_core)
+# The face-addressed mesh and its Gmsh reader. Gmsh stays PRIVATE: no header of ember_mesh
+# includes gmsh.h, so the modules above never see it.
+add_library(ember_mesh mesh.cpp mesh_builder.cpp gmsh_reader.cpp)
+target_link_libraries(ember_mesh PUBLIC ember_core PRIVATE ${GMSH_LIBRARY})
+target_include_directories(ember_mesh PRIVATE ${GMSH_INCLUDE_DIR})

@@ -1,0 +1,40 @@
+# The quick case: a small bed with a hot tube, filled with 3,000 glass beads of 1 mm that fall,
+# settle around the tube and then conduct heat from it for half a second. About a minute on
+# two cores. See README.md beside this file.
+name: quick
+mesh:
+  file: bed_with_tube.geo        # 60 mm x 200 mm, tube of 12 mm at y = 35 mm
+walls:
+  - patch: inlet                 # the distributor plate: particles rest on it
+  - patch: walls
+  - patch: outlet
+  - patch: tube
+    thermal: fixed
+    temperature: 373.0
+gravity: [0.0, -9.81]
+particles:                       # glass, Table 1 of the paper
+  diameter: 1.0e-3
+  density: 2600
+  conductivity: 0.77
+  heat_capacity: 800
+  initial_temperature: 273
+contact:
+  model: linear_spring_dashpot
+  normal_stiffness: 1.0e4        # Eq. 36: dt = 5e-6 s is below T_s/10 = 7.3e-6 s
+  restitution: 0.9
+  sliding_friction: 0.3
+  rolling_friction: 5.0e-5
+dem:
+  time_step: 5.0e-6
+fill:
+  count: 3000
+  region: {min: [0.0005, 0.045], max: [0.0595, 0.195]}
+  seed: 1
+  settle_kinetic_energy: 2.0e-11 # J per particle: about 5 mm/s
+  max_time: 2.0
+restart:
+  write: packed_bed.h5
+run:
+  end_time: 0.5
+output:
+  particles_interval: 0.02

@@ -1,0 +1,196 @@
+#include "app/bench_dem.hpp"
+
+#include <omp.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <random>
+
+#include <fmt/format.h>
+
+#include "app/case_setup.hpp"
+#include "core/timer.hpp"
+#include "io/restart.hpp"
+
+namespace ember::app {
+namespace {
+
+double resident_bytes() {
+  std::ifstream statm("/proc/self/statm");
+  double pages = 0, resident = 0;
+  statm >> pages >> resident;
+  return resident * static_cast<double>(sysconf(_SC_PAGESIZE));
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+struct Measurement {
+  double rate = 0;            // particle-steps per second, median
+  double contacts = 0;        // particle-particle contacts per particle
+  double steps_per_rebuild = 0;
+};
+
+Measurement measure(dem::DemSolver& solver, std::int64_t steps, int repeats) {
+  std::vector<double> rates;
+  const std::int64_t rebuilds0 = solver.statistics().rebuilds;
+  double contacts = 0;
+  for (int r = 0; r < repeats; ++r) {
+    Stopwatch sw;
+    solver.advance(steps);
+    rates.push_back(static_cast<double>(solver.particles().size()) * static_cast<double>(steps) /
+                    sw.seconds());
+    contacts += static_cast<double>(solver.statistics().particle_contacts);
+  }
+  Measurement m;
+  m.rate = median(rates);
+  m.contacts = contacts / repeats / static_cast<double>(solver.particles().size());
+  const auto rebuilds = solver.statistics().rebuilds - rebuilds0;
+  m.steps_per_rebuild = rebuilds > 0 ? static_cast<double>(steps * repeats) / static_cast<double>(rebuilds) : INFINITY;
+  return m;
+}
+
+dem::ParticleStore2 packed_bed(const BenchDemOptions& o, const CaseSetup& setup) {
+  if (!std::filesystem::exists(o.bed)) {
+    std::cout << fmt::format("filling the bed of {} (once; cached in {})\n", o.case_file.string(),
+                             o.bed.string());
+    double t0 = 0;
+    dem::DemSolver solver = make_solver(setup, initial_particles(setup, t0), t0);
+    const auto& f = *setup.config.fill;
+    const auto r = dem::settle(solver, f.settle_kinetic_energy, f.max_time, 200);
+    std::cout << fmt::format("settled: {} after {:.3f} s\n", r.settled, r.time);
+    if (!o.bed.parent_path().empty()) std::filesystem::create_directories(o.bed.parent_path());
+    io::write_restart(o.bed, solver.particles(), {solver.time(), solver.step_count(), "bench", ""});
+  }
+  return io::read_restart(o.bed).particles;
+}
+
+// Index of the wall whose segments lie lowest: the distributor.
+std::size_t bottom_wall(const dem::WallSet& w) {
+  std::vector<double> sum(w.walls.size(), 0), count(w.walls.size(), 0);
+  for (std::size_t s = 0; s < w.segments.size(); ++s) {
+    sum[w.segment_wall[s]] += w.vertices[w.segments[s][0]][1] + w.vertices[w.segments[s][1]][1];
+    count[w.segment_wall[s]] += 2;
+  }
+  std::size_t best = 0;
+  for (std::size_t k = 0; k < sum.size(); ++k) {
+    if (count[k] > 0 && sum[k] / count[k] < sum[best] / count[best]) best = k;
+  }
+  return best;
+}
+
+int bench_scaling(const BenchDemOptions& o) {
+  std::cout << "DEM cost per particle-step against bed size (2D box, d = 1 mm, area fraction "
+               "0.5, random velocities 0.1 m/s, no gravity)\n";
+  std::cout << fmt::format("{:>10} {:>8} {:>16} {:>12}\n", "particles", "threads",
+                           "part-steps/s", "ns/part-step");
+  for (std::int64_t n : {10000LL, 100000LL, 1000000LL}) {
+    const double d = 1e-3, spacing = d / std::sqrt(0.5 * 4 / M_PI);  // area fraction 0.5
+    const auto side = static_cast<std::int64_t>(std::ceil(std::sqrt(static_cast<double>(n))));
+    const double w = static_cast<double>(side) * spacing;
+    dem::WallSet walls;
+    walls.vertices = {{{0, 0}}, {{w, 0}}, {{w, w}}, {{0, w}}};
+    dem::WallProperties props;
+    props.name = "box";
+    walls.add_wall(props, {{0, 1}, {1, 2}, {2, 3}, {3, 0}});
+    walls.finalize();
+    dem::ParticleStore2 p;
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(-1, 1);
+    const double m = dem::sphere_mass(d / 2, 2600);
+    for (std::int64_t k = 0; k < n; ++k) {
+      const double x = (static_cast<double>(k % side) + 0.5) * spacing + 0.1 * d * u(rng);
+      const double y = (static_cast<double>(k / side) + 0.5) * spacing + 0.1 * d * u(rng);
+      p.add(k, {{x, y}}, d / 2, m, dem::sphere_inertia(m, d / 2), m * 800, 273);
+      p.v[0].back() = 0.1 * u(rng);
+      p.v[1].back() = 0.1 * u(rng);
+    }
+    dem::DemSettings s;
+    s.time_step = 5e-6;
+    s.skin = 0.25 * d;
+    s.cell_size = 1.25 * d;
+    s.particle_conductivity = s.wall_conductivity = 0.77;
+    dem::ContactParameters c;
+    c.normal_stiffness = 1e4;
+    c.restitution = 0.9;
+    c.sliding_friction = 0.3;
+    for (int t : o.threads) {
+      omp_set_num_threads(t);
+      dem::DemSolver solver(s, dem::LinearSpringDashpot(c), walls, p);
+      solver.advance(50);
+      const std::int64_t steps = std::max<std::int64_t>(20, 20000000 / n);
+      const Measurement r = measure(solver, steps, o.repeats);
+      std::cout << fmt::format("{:>10} {:>8} {:>16.4g} {:>12.1f}\n", n, t, r.rate, 1e9 / r.rate);
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+int bench_dem(const BenchDemOptions& o) {
+  if (o.scaling) return bench_scaling(o);
+  CaseSetup setup = prepare_case(o.case_file);
+  const dem::ParticleStore2 bed = packed_bed(o, setup);
+  const std::size_t bottom = bottom_wall(setup.walls);
+  std::cout << fmt::format(
+      "DEM benchmark: {} particles of {} (bed {}), dt = {:g} s, skin = {:g} m, k_n = {:g} N/m; "
+      "{} steps x {} repeats, median\n",
+      bed.size(), o.case_file.string(), o.bed.string(), setup.settings.time_step,
+      setup.settings.skin, setup.contact.normal_stiffness, o.steps, o.repeats);
+
+  // Memory: resident set growth from building the solver on the bed.
+  double bytes_per_particle = 0;
+  {
+    const double before = resident_bytes();
+    dem::DemSolver solver = make_solver(setup, bed, 0.0);
+    solver.advance(10);
+    bytes_per_particle = (resident_bytes() - before) / static_cast<double>(bed.size());
+  }
+
+  // The agitated bed: bottom wall vibrating 2 mm at 50 Hz, run 0.2 s so the bed is dilute.
+  dem::WallSet agitated_walls = setup.walls;
+  agitated_walls.walls[bottom].oscillation_amplitude = {{0, 0.002}};
+  agitated_walls.walls[bottom].oscillation_frequency = 50;
+  dem::ParticleStore2 agitated_bed;
+  {
+    omp_set_num_threads(*std::max_element(o.threads.begin(), o.threads.end()));
+    dem::DemSolver warm(setup.settings, dem::make_contact_model(setup.config.contact.model, setup.contact),
+                        agitated_walls, bed, 0.0);
+    warm.advance(static_cast<std::int64_t>(0.2 / setup.settings.time_step));
+    agitated_bed = warm.particles();
+  }
+
+  std::cout << fmt::format("{:>9} {:>8} {:>8} {:>16} {:>12} {:>18}\n", "state", "rolling",
+                           "threads", "part-steps/s", "contacts/p", "steps/rebuild");
+  for (const bool agitated : {false, true}) {
+    for (const bool rolling : {false, true}) {
+      dem::ContactParameters contact = setup.contact;
+      if (!rolling) contact.rolling_friction = 0;
+      for (int t : o.threads) {
+        omp_set_num_threads(t);
+        dem::DemSolver solver(setup.settings, dem::make_contact_model(setup.config.contact.model, contact),
+                              agitated ? agitated_walls : setup.walls,
+                              agitated ? agitated_bed : bed, agitated ? 0.2 : 0.0);
+        solver.advance(100);
+        const Measurement m = measure(solver, o.steps, o.repeats);
+        const char* state = agitated ? "agitated" : "rest";
+        std::cout << fmt::format("{:>9} {:>8} {:>8} {:>16.4g} {:>12.3f} {:>18.1f}\n", state,
+                                 rolling ? "on" : "off", t, m.rate, m.contacts, m.steps_per_rebuild);
+        std::cout << fmt::format("ember-bench dem state={} rolling={} threads={} "
+                                 "particle_steps_per_s={:.6g}\n",
+                                 state, rolling ? "on" : "off", t, m.rate);
+      }
+    }
+  }
+  std::cout << fmt::format("memory: {:.0f} bytes per particle (resident set growth)\n",
+                           bytes_per_particle);
+  return 0;
+}
+
+}  // namespace ember::app

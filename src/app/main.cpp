@@ -1,0 +1,87 @@
+// ember: CFD-DEM for fluidized beds with heat transfer. Command line entry point.
+//
+// Exit codes: 0 success, 1 unexpected failure, 2 bad input (case, mesh, restart), 3 the run
+// failed (instability, escaped particle, bed that will not settle).
+#include <omp.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "app/bench_dem.hpp"
+#include "app/case_setup.hpp"
+#include "app/run_case.hpp"
+#include "config/schema.hpp"
+#include "core/error.hpp"
+
+int main(int argc, char** argv) {
+  using namespace ember;
+  CLI::App cli{"ember: CFD-DEM simulation of fluidized beds with heat transfer"};
+  cli.require_subcommand(1);
+
+  std::string case_file;
+  app::RunOptions run_options;
+  int threads = 0;
+  auto* run = cli.add_subcommand("run", "run a case");
+  run->add_option("case", case_file, "case file (YAML)")->required();
+  run->add_option("-o,--output", run_options.output, "output folder (default: runs/<case name>)");
+  run->add_flag("--overwrite", run_options.overwrite, "replace an earlier run in the folder");
+  run->add_option("-t,--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all)");
+
+  auto* check = cli.add_subcommand("check", "validate a case (and its mesh) without running it");
+  check->add_option("case", case_file, "case file (YAML)")->required();
+
+  cli.add_subcommand("schema", "print every case-file key as a Markdown table");
+
+  app::BenchDemOptions bench_options;
+  auto* bench = cli.add_subcommand("bench", "benchmarks");
+  bench->require_subcommand(1);
+  auto* bench_dem = bench->add_subcommand("dem", "particle-steps per second of the DEM engine");
+  bench_dem->add_option("--case", bench_options.case_file, "case that fills the bed")
+      ->capture_default_str();
+  bench_dem->add_option("--bed", bench_options.bed, "packed bed (restart file); filled if absent")
+      ->capture_default_str();
+  bench_dem->add_option("--steps", bench_options.steps, "timed steps per measurement")
+      ->capture_default_str();
+  bench_dem->add_option("--repeats", bench_options.repeats, "measurements (median reported)")
+      ->capture_default_str();
+  bench_dem->add_option("--threads", bench_options.threads, "thread counts")->capture_default_str();
+  bench_dem->add_flag("--scaling", bench_options.scaling,
+                      "cost per particle-step from 1e4 to 1e6 particles instead");
+
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli.exit(e);
+  }
+
+  try {
+    if (threads > 0) omp_set_num_threads(threads);
+    if (cli.got_subcommand("schema")) {
+      std::cout << config::schema_markdown();
+      return 0;
+    }
+    if (check->parsed()) {
+      (void)app::prepare_case(case_file);
+      std::cout << "ok\n";
+      return 0;
+    }
+    if (run->parsed()) {
+      const app::CaseSetup setup = app::prepare_case(case_file);
+      if (run_options.output.empty()) run_options.output = std::filesystem::path("runs") / setup.config.name;
+      return app::run_case(setup, run_options);
+    }
+    if (bench_dem->parsed()) return app::bench_dem(bench_options);
+  } catch (const InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const RunError& e) {
+    std::cerr << "run failed: " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+  return 1;
+}

@@ -1,0 +1,1 @@
+# Mistake: an empty file.

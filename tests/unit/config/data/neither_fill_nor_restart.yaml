@@ -1,0 +1,20 @@
+# Mistake: Neither fill nor restart.read given.
+name: minimal
+mesh:
+  file: bed.geo
+walls:
+  - patch: walls
+particles:
+  diameter: 1.0e-3
+  density: 2600
+  conductivity: 0.77
+  heat_capacity: 800
+  initial_temperature: 273
+contact:
+  normal_stiffness: 1.0e4
+  restitution: 0.9
+  sliding_friction: 0.3
+dem:
+  time_step: 5.0e-6
+restart:
+  write: packed.h5

@@ -1,0 +1,1 @@
+ember_test(test_mesh SOURCES test_mesh_builder.cpp test_gmsh_reader.cpp LIBS ember_mesh)
