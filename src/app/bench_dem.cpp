@@ -1,5 +1,6 @@
 #include "app/bench_dem.hpp"
 
+#include <fmt/format.h>
 #include <omp.h>
 #include <unistd.h>
 
@@ -9,10 +10,9 @@
 #include <iostream>
 #include <random>
 
-#include <fmt/format.h>
-
 #include "app/case_setup.hpp"
 #include "core/timer.hpp"
+#include "io/contact_history.hpp"
 #include "io/restart.hpp"
 
 namespace ember::app {
@@ -31,8 +31,8 @@ double median(std::vector<double> v) {
 }
 
 struct Measurement {
-  double rate = 0;            // particle-steps per second, median
-  double contacts = 0;        // particle-particle contacts per particle
+  double rate = 0;      // particle-steps per second, median
+  double contacts = 0;  // particle-particle contacts per particle
   double steps_per_rebuild = 0;
 };
 
@@ -51,23 +51,28 @@ Measurement measure(dem::DemSolver& solver, std::int64_t steps, int repeats) {
   m.rate = median(rates);
   m.contacts = contacts / repeats / static_cast<double>(solver.particles().size());
   const auto rebuilds = solver.statistics().rebuilds - rebuilds0;
-  m.steps_per_rebuild = rebuilds > 0 ? static_cast<double>(steps * repeats) / static_cast<double>(rebuilds) : INFINITY;
+  m.steps_per_rebuild = rebuilds > 0
+                            ? static_cast<double>(steps * repeats) / static_cast<double>(rebuilds)
+                            : INFINITY;
   return m;
 }
 
-dem::ParticleStore2 packed_bed(const BenchDemOptions& o, const CaseSetup& setup) {
+InitialState packed_bed(const BenchDemOptions& o, const CaseSetup& setup) {
   if (!std::filesystem::exists(o.bed)) {
     std::cout << fmt::format("filling the bed of {} (once; cached in {})\n", o.case_file.string(),
                              o.bed.string());
-    double t0 = 0;
-    dem::DemSolver solver = make_solver(setup, initial_particles(setup, t0), t0);
+    dem::DemSolver solver = make_solver(setup, initial_state(setup));
     const auto& f = *setup.config.fill;
     const auto r = dem::settle(solver, f.settle_kinetic_energy, f.max_time, 200);
     std::cout << fmt::format("settled: {} after {:.3f} s\n", r.settled, r.time);
     if (!o.bed.parent_path().empty()) std::filesystem::create_directories(o.bed.parent_path());
-    io::write_restart(o.bed, solver.particles(), {solver.time(), solver.step_count(), "bench", ""});
+    io::write_restart(o.bed, solver.particles(), {solver.time(), solver.step_count(), "bench", ""},
+                      io::resume_extras(solver));
   }
-  return io::read_restart(o.bed).particles;
+  io::RestartData r = io::read_restart(o.bed);
+  InitialState state{std::move(r.particles), 0.0, std::nullopt};
+  state.histories = io::resume_state_from(r.extras, state.particles, o.bed.string());
+  return state;
 }
 
 // Index of the wall whose segments lie lowest: the distributor.
@@ -87,8 +92,8 @@ std::size_t bottom_wall(const dem::WallSet& w) {
 int bench_scaling(const BenchDemOptions& o) {
   std::cout << "DEM cost per particle-step against bed size (2D box, d = 1 mm, area fraction "
                "0.5, random velocities 0.1 m/s, no gravity)\n";
-  std::cout << fmt::format("{:>10} {:>8} {:>16} {:>12}\n", "particles", "threads",
-                           "part-steps/s", "ns/part-step");
+  std::cout << fmt::format("{:>10} {:>8} {:>16} {:>12}\n", "particles", "threads", "part-steps/s",
+                           "ns/part-step");
   for (std::int64_t n : {10000LL, 100000LL, 1000000LL}) {
     const double d = 1e-3, spacing = d / std::sqrt(0.5 * 4 / M_PI);  // area fraction 0.5
     const auto side = static_cast<std::int64_t>(std::ceil(std::sqrt(static_cast<double>(n))));
@@ -136,55 +141,65 @@ int bench_scaling(const BenchDemOptions& o) {
 int bench_dem(const BenchDemOptions& o) {
   if (o.scaling) return bench_scaling(o);
   CaseSetup setup = prepare_case(o.case_file);
-  const dem::ParticleStore2 bed = packed_bed(o, setup);
+  const InitialState bed = packed_bed(o, setup);
   const std::size_t bottom = bottom_wall(setup.walls);
   std::cout << fmt::format(
       "DEM benchmark: {} particles of {} (bed {}), dt = {:g} s, skin = {:g} m, k_n = {:g} N/m; "
       "{} steps x {} repeats, median\n",
-      bed.size(), o.case_file.string(), o.bed.string(), setup.settings.time_step,
+      bed.particles.size(), o.case_file.string(), o.bed.string(), setup.settings.time_step,
       setup.settings.skin, setup.contact.normal_stiffness, o.steps, o.repeats);
+
+  auto solver_for = [&](const dem::WallSet& walls, const dem::ContactParameters& contact,
+                        const InitialState& state) {
+    return dem::DemSolver(
+        setup.settings, dem::make_contact_model(setup.config.contact.model, contact), walls,
+        state.particles, state.time, state.histories ? &*state.histories : nullptr);
+  };
 
   // Memory: resident set growth from building the solver on the bed.
   double bytes_per_particle = 0;
   {
     const double before = resident_bytes();
-    dem::DemSolver solver = make_solver(setup, bed, 0.0);
+    dem::DemSolver solver = solver_for(setup.walls, setup.contact, bed);
     solver.advance(10);
-    bytes_per_particle = (resident_bytes() - before) / static_cast<double>(bed.size());
+    bytes_per_particle = (resident_bytes() - before) / static_cast<double>(bed.particles.size());
   }
 
   // The agitated bed: bottom wall vibrating 2 mm at 50 Hz, run 0.2 s so the bed is dilute.
   dem::WallSet agitated_walls = setup.walls;
   agitated_walls.walls[bottom].oscillation_amplitude = {{0, 0.002}};
   agitated_walls.walls[bottom].oscillation_frequency = 50;
-  dem::ParticleStore2 agitated_bed;
-  {
+  InitialState agitated_bed;
+  const auto wants = [&](const std::string& state) {
+    return std::find(o.states.begin(), o.states.end(), state) != o.states.end();
+  };
+  if (wants("agitated")) {
     omp_set_num_threads(*std::max_element(o.threads.begin(), o.threads.end()));
-    dem::DemSolver warm(setup.settings, dem::make_contact_model(setup.config.contact.model, setup.contact),
-                        agitated_walls, bed, 0.0);
+    dem::DemSolver warm = solver_for(agitated_walls, setup.contact, bed);
     warm.advance(static_cast<std::int64_t>(0.2 / setup.settings.time_step));
-    agitated_bed = warm.particles();
+    agitated_bed = {warm.particles(), warm.time(), warm.contact_histories()};
   }
 
   std::cout << fmt::format("{:>9} {:>8} {:>8} {:>16} {:>12} {:>18}\n", "state", "rolling",
                            "threads", "part-steps/s", "contacts/p", "steps/rebuild");
   for (const bool agitated : {false, true}) {
+    const std::string state = agitated ? "agitated" : "rest";
+    if (!wants(state)) continue;
     for (const bool rolling : {false, true}) {
       dem::ContactParameters contact = setup.contact;
       if (!rolling) contact.rolling_friction = 0;
       for (int t : o.threads) {
         omp_set_num_threads(t);
-        dem::DemSolver solver(setup.settings, dem::make_contact_model(setup.config.contact.model, contact),
-                              agitated ? agitated_walls : setup.walls,
-                              agitated ? agitated_bed : bed, agitated ? 0.2 : 0.0);
+        dem::DemSolver solver = solver_for(agitated ? agitated_walls : setup.walls, contact,
+                                           agitated ? agitated_bed : bed);
         solver.advance(100);
         const Measurement m = measure(solver, o.steps, o.repeats);
-        const char* state = agitated ? "agitated" : "rest";
         std::cout << fmt::format("{:>9} {:>8} {:>8} {:>16.4g} {:>12.3f} {:>18.1f}\n", state,
-                                 rolling ? "on" : "off", t, m.rate, m.contacts, m.steps_per_rebuild);
-        std::cout << fmt::format("ember-bench dem state={} rolling={} threads={} "
-                                 "particle_steps_per_s={:.6g}\n",
-                                 state, rolling ? "on" : "off", t, m.rate);
+                                 rolling ? "on" : "off", t, m.rate, m.contacts,
+                                 m.steps_per_rebuild);
+        std::cout << fmt::format(
+            "ember-bench dem state={} rolling={} threads={} particle_steps_per_s={:.6g}\n", state,
+            rolling ? "on" : "off", t, m.rate);
       }
     }
   }

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace ember::app {
@@ -15,6 +16,7 @@ struct BenchDemOptions {
   std::int64_t steps = 2000;
   int repeats = 3;
   std::vector<int> threads{1, 2};
+  std::vector<std::string> states{"rest", "agitated"};
   bool scaling = false;
 };
 

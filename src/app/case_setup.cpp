@@ -1,11 +1,12 @@
 #include "app/case_setup.hpp"
 
-#include <algorithm>
-
 #include <fmt/format.h>
+
+#include <algorithm>
 
 #include "core/error.hpp"
 #include "dem/walls_from_mesh.hpp"
+#include "io/contact_history.hpp"
 #include "io/restart.hpp"
 #include "mesh/gmsh_reader.hpp"
 
@@ -66,15 +67,17 @@ CaseSetup prepare_case(const std::filesystem::path& case_file) {
   if (!c.restart.read.empty()) {
     const io::RestartData r = io::read_restart(c.restart.read);
     if (r.particles.size() == 0) {
-      throw InputError(fmt::format("{}: restart.read: '{}' holds no particles", where,
-                                   c.restart.read.string()));
+      throw InputError(
+          fmt::format("{}: restart.read: '{}' holds no particles", where, c.restart.read.string()));
     }
     lightest = *std::min_element(r.particles.mass.begin(), r.particles.mass.end());
-    const double d_max = 2 * *std::max_element(r.particles.radius.begin(), r.particles.radius.end());
+    const double d_max =
+        2 * *std::max_element(r.particles.radius.begin(), r.particles.radius.end());
     if (c.dem.cell_size < d_max + c.dem.skin) {
       throw InputError(fmt::format(
           "{}: dem.cell_size: {} m is smaller than the largest diameter in '{}' plus the skin "
-          "({} m)", where, c.dem.cell_size, c.restart.read.string(), d_max + c.dem.skin));
+          "({} m)",
+          where, c.dem.cell_size, c.restart.read.string(), d_max + c.dem.skin));
     }
   }
   const double dt_max = dem::largest_stable_time_step(lightest, c.contact.normal_stiffness);
@@ -90,38 +93,39 @@ CaseSetup prepare_case(const std::filesystem::path& case_file) {
     // The insertion region must overlap the domain.
     mesh::BoundingBox b = s.mesh.bounding_box();
     const auto& f = *c.fill;
-    if (f.region_max[0] <= b.min[0] || f.region_min[0] >= b.max[0] ||
-        f.region_max[1] <= b.min[1] || f.region_min[1] >= b.max[1]) {
-      throw InputError(fmt::format(
-          "{}: fill.region: [{}, {}] x [{}, {}] m lies outside the mesh, which spans "
-          "[{}, {}] x [{}, {}] m",
-          where, f.region_min[0], f.region_max[0], f.region_min[1], f.region_max[1], b.min[0],
-          b.max[0], b.min[1], b.max[1]));
+    if (f.region_max[0] <= b.min[0] || f.region_min[0] >= b.max[0] || f.region_max[1] <= b.min[1] ||
+        f.region_min[1] >= b.max[1]) {
+      throw InputError(
+          fmt::format("{}: fill.region: [{}, {}] x [{}, {}] m lies outside the mesh, which spans "
+                      "[{}, {}] x [{}, {}] m",
+                      where, f.region_min[0], f.region_max[0], f.region_min[1], f.region_max[1],
+                      b.min[0], b.max[0], b.min[1], b.max[1]));
     }
   }
   return s;
 }
 
-dem::ParticleStore2 initial_particles(const CaseSetup& setup, double& start_time) {
+InitialState initial_state(const CaseSetup& setup) {
   const auto& c = setup.config;
+  InitialState state;
   if (!c.restart.read.empty()) {
     io::RestartData r = io::read_restart(c.restart.read);
-    start_time = r.info.time;
-    return std::move(r.particles);
+    state.particles = std::move(r.particles);
+    state.time = r.info.time;
+    state.histories = io::resume_state_from(r.extras, state.particles, c.restart.read.string());
+    return state;
   }
-  dem::ParticleStore2 p;
   const auto& f = *c.fill;
-  dem::insert_random(p, f.count, setup.material, {f.region_min, f.region_max}, setup.walls,
-                     setup.domain, f.seed);
-  start_time = 0;
-  return p;
+  dem::insert_random(state.particles, f.count, setup.material, {f.region_min, f.region_max},
+                     setup.walls, setup.domain, f.seed);
+  return state;
 }
 
-dem::DemSolver make_solver(const CaseSetup& setup, dem::ParticleStore2 particles,
-                           double start_time) {
+dem::DemSolver make_solver(const CaseSetup& setup, InitialState state) {
   return dem::DemSolver(setup.settings,
                         dem::make_contact_model(setup.config.contact.model, setup.contact),
-                        setup.walls, std::move(particles), start_time);
+                        setup.walls, std::move(state.particles), state.time,
+                        state.histories ? &*state.histories : nullptr);
 }
 
 }  // namespace ember::app

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "config/case_config.hpp"
@@ -26,10 +27,16 @@ struct CaseSetup {
 
 CaseSetup prepare_case(const std::filesystem::path& case_file);
 
-// Particles of a new bed (fill.count inserted at random in fill.region) or of the restart file.
-dem::ParticleStore2 initial_particles(const CaseSetup& setup, double& start_time);
+// Where a run starts: a new bed (fill.count particles inserted at random in fill.region) or the
+// restart file's particles, time and contact histories.
+struct InitialState {
+  dem::ParticleStore2 particles;
+  double time = 0;
+  // Contact histories, when the restart file has them (the particles then carry their loads).
+  std::optional<dem::DemSolver::ContactHistories> histories;
+};
+InitialState initial_state(const CaseSetup& setup);
 
-dem::DemSolver make_solver(const CaseSetup& setup, dem::ParticleStore2 particles,
-                           double start_time);
+dem::DemSolver make_solver(const CaseSetup& setup, InitialState state);
 
 }  // namespace ember::app

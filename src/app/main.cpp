@@ -4,10 +4,9 @@
 // failed (instability, escaped particle, bed that will not settle).
 #include <omp.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
-
-#include <CLI/CLI.hpp>
 
 #include "app/bench_dem.hpp"
 #include "app/case_setup.hpp"
@@ -47,6 +46,9 @@ int main(int argc, char** argv) {
   bench_dem->add_option("--repeats", bench_options.repeats, "measurements (median reported)")
       ->capture_default_str();
   bench_dem->add_option("--threads", bench_options.threads, "thread counts")->capture_default_str();
+  bench_dem->add_option("--states", bench_options.states, "rest and/or agitated")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"rest", "agitated"}));
   bench_dem->add_flag("--scaling", bench_options.scaling,
                       "cost per particle-step from 1e4 to 1e6 particles instead");
 
@@ -69,7 +71,8 @@ int main(int argc, char** argv) {
     }
     if (run->parsed()) {
       const app::CaseSetup setup = app::prepare_case(case_file);
-      if (run_options.output.empty()) run_options.output = std::filesystem::path("runs") / setup.config.name;
+      if (run_options.output.empty())
+        run_options.output = std::filesystem::path("runs") / setup.config.name;
       return app::run_case(setup, run_options);
     }
     if (bench_dem->parsed()) return app::bench_dem(bench_options);

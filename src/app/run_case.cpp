@@ -1,18 +1,18 @@
 #include "app/run_case.hpp"
 
-#include <omp.h>
-
-#include <cmath>
-#include <memory>
-
 #include <fmt/format.h>
+#include <omp.h>
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <cmath>
+#include <memory>
+
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/timer.hpp"
+#include "io/contact_history.hpp"
 #include "io/pvd_series.hpp"
 #include "io/restart.hpp"
 #include "io/segments_csv.hpp"
@@ -40,7 +40,8 @@ void prepare_output_folder(const RunOptions& o) {
 
 std::shared_ptr<spdlog::logger> make_logger(const fs::path& folder) {
   auto console = std::make_shared<spdlog::sinks::stdout_color_sink_mt>();
-  auto file = std::make_shared<spdlog::sinks::basic_file_sink_mt>((folder / "run.log").string(), true);
+  auto file =
+      std::make_shared<spdlog::sinks::basic_file_sink_mt>((folder / "run.log").string(), true);
   auto log = std::make_shared<spdlog::logger>("ember", spdlog::sinks_init_list{console, file});
   log->set_pattern("[%H:%M:%S] %v");
   log->flush_on(spdlog::level::info);
@@ -95,11 +96,10 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
   io::write_segments_csv(options.output / "walls.csv", segs, names);
 
   Stopwatch wall_clock;
-  double start_time = 0;
-  dem::ParticleStore2 particles = initial_particles(setup, start_time);
-  log->info("{} particles {}", particles.size(),
+  InitialState state = initial_state(setup);
+  log->info("{} particles {}", state.particles.size(),
             c.fill ? "inserted at random" : "read from " + c.restart.read.string());
-  dem::DemSolver solver = make_solver(setup, std::move(particles), start_time);
+  dem::DemSolver solver = make_solver(setup, std::move(state));
   SnapshotWriter snapshots(options.output, c.output.particles_interval);
   snapshots.maybe_write(solver);
 
@@ -130,7 +130,8 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
   }
   if (!c.restart.write.empty()) {
     io::RestartInfo info{solver.time(), solver.step_count(), c.name, config::resolved_yaml(c)};
-    io::write_restart(options.output / c.restart.write, solver.particles(), info);
+    io::write_restart(options.output / c.restart.write, solver.particles(), info,
+                      io::resume_extras(solver));
     log->info("packed bed written to {}", (options.output / c.restart.write).string());
   }
 
@@ -168,9 +169,10 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
         settle_energy, wall_clock.seconds(), omp_get_max_threads(), rate,
         solver.statistics().rebuilds, walls_json);
   });
-  log->info("done: t = {:.4f} s, {} steps in {:.1f} s; {:.3g} particle-steps/s over the run "
-            "phase; {} snapshots",
-            solver.time(), total_steps, wall_clock.seconds(), rate, snapshots.count());
+  log->info(
+      "done: t = {:.4f} s, {} steps in {:.1f} s; {:.3g} particle-steps/s over the run "
+      "phase; {} snapshots",
+      solver.time(), total_steps, wall_clock.seconds(), rate, snapshots.count());
   return 0;
 }
 

@@ -39,7 +39,7 @@ double largest_stable_time_step(double lightest_mass, double normal_stiffness) {
 }
 
 DemSolver::DemSolver(const DemSettings& settings, ContactModel law, WallSet walls,
-                     ParticleStore2 particles, double start_time)
+                     ParticleStore2 particles, double start_time, const ContactHistories* resume)
     : settings_(settings),
       law_(std::move(law)),
       walls_(std::move(walls)),
@@ -124,8 +124,13 @@ DemSolver::DemSolver(const DemSettings& settings, ContactModel law, WallSet wall
   wall_heat_rate_.assign(nw, 0.0);
   feature_heat_rate_.assign(walls_.feature_count(), 0.0);
   update_walls(time_);
-  rebuild();
-  compute_loads();
+  if (resume != nullptr) {
+    restore_histories(*resume);
+    rebuild();  // applies them to the pairs it finds; the particles' loads are kept
+  } else {
+    rebuild();
+    compute_loads();
+  }
 }
 
 void DemSolver::particles_changed() { rebuild_needed_ = true; }
@@ -220,28 +225,10 @@ void DemSolver::step() {
 
 void DemSolver::rebuild() {
   const std::size_t n = p_.size();
-  // Keep the histories of the pairs in contact, keyed by particle ids (the smaller id first,
-  // the history in its frame), so that they survive the re-sort.
-  old_pairs_.clear();
-  old_walls_.clear();
-  if (!nbr_offsets_.empty()) {
-    for (std::size_t i = 0; i < n; ++i) {
-      for (std::uint32_t k = nbr_offsets_[i]; k < nbr_offsets_[i + 1]; ++k) {
-        if (nbr_tx_[k] == 0 && nbr_ty_[k] == 0 && nbr_roll_[k] == 0) continue;
-        const std::int64_t a = p_.id[i];
-        const std::int64_t b = p_.id[nbr_partner_[k]];
-        const double s = a < b ? 1.0 : -1.0;
-        old_pairs_.push_back(
-            {std::min(a, b), std::max(a, b), s * nbr_tx_[k], s * nbr_ty_[k], s * nbr_roll_[k]});
-      }
-      for (std::uint32_t k = wall_offsets_[i]; k < wall_offsets_[i + 1]; ++k) {
-        if (wall_tx_[k] == 0 && wall_ty_[k] == 0 && wall_roll_[k] == 0) continue;
-        old_walls_.push_back({p_.id[i], wall_feature_[k], wall_tx_[k], wall_ty_[k], wall_roll_[k]});
-      }
-    }
-    std::sort(old_pairs_.begin(), old_pairs_.end());
-    std::sort(old_walls_.begin(), old_walls_.end());
-  }
+  // Keep the histories of the pairs in contact, keyed by particle ids, so that they survive
+  // the re-sort (after set_contact_histories() they are already there).
+  if (!histories_pending_) collect_histories(old_pairs_, old_walls_);
+  histories_pending_ = false;
 
   sort_particles_by_cell();
   build_neighbour_list();
@@ -282,6 +269,68 @@ void DemSolver::rebuild() {
   wall_shift_ref_ = wall_shift_;
   rebuild_needed_ = false;
   ++stats_.rebuilds;
+}
+
+void DemSolver::collect_histories(std::vector<PairRecord>& pairs,
+                                  std::vector<PairRecord>& walls) const {
+  // The smaller id first, the history in its frame.
+  const std::size_t n = p_.size();
+  pairs.clear();
+  walls.clear();
+  if (nbr_offsets_.empty()) return;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::uint32_t k = nbr_offsets_[i]; k < nbr_offsets_[i + 1]; ++k) {
+      if (nbr_tx_[k] == 0 && nbr_ty_[k] == 0 && nbr_roll_[k] == 0) continue;
+      const std::int64_t a = p_.id[i];
+      const std::int64_t b = p_.id[nbr_partner_[k]];
+      const double s = a < b ? 1.0 : -1.0;
+      pairs.push_back(
+          {std::min(a, b), std::max(a, b), s * nbr_tx_[k], s * nbr_ty_[k], s * nbr_roll_[k]});
+    }
+    for (std::uint32_t k = wall_offsets_[i]; k < wall_offsets_[i + 1]; ++k) {
+      if (wall_tx_[k] == 0 && wall_ty_[k] == 0 && wall_roll_[k] == 0) continue;
+      walls.push_back({p_.id[i], wall_feature_[k], wall_tx_[k], wall_ty_[k], wall_roll_[k]});
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  std::sort(walls.begin(), walls.end());
+}
+
+DemSolver::ContactHistories DemSolver::contact_histories() const {
+  std::vector<PairRecord> pairs, walls;
+  collect_histories(pairs, walls);
+  ContactHistories h;
+  for (const auto& r : pairs) {
+    h.pair_first.push_back(r.a);
+    h.pair_second.push_back(r.b);
+    h.pair_tx.push_back(r.tx);
+    h.pair_ty.push_back(r.ty);
+    h.pair_roll.push_back(r.roll);
+  }
+  for (const auto& r : walls) {
+    h.wall_particle.push_back(r.a);
+    h.wall_feature.push_back(r.b);
+    h.wall_tx.push_back(r.tx);
+    h.wall_ty.push_back(r.ty);
+    h.wall_roll.push_back(r.roll);
+  }
+  return h;
+}
+
+void DemSolver::restore_histories(const ContactHistories& h) {
+  old_pairs_.clear();
+  old_walls_.clear();
+  for (std::size_t k = 0; k < h.pair_first.size(); ++k) {
+    old_pairs_.push_back(
+        {h.pair_first[k], h.pair_second[k], h.pair_tx[k], h.pair_ty[k], h.pair_roll[k]});
+  }
+  for (std::size_t k = 0; k < h.wall_particle.size(); ++k) {
+    old_walls_.push_back(
+        {h.wall_particle[k], h.wall_feature[k], h.wall_tx[k], h.wall_ty[k], h.wall_roll[k]});
+  }
+  std::sort(old_pairs_.begin(), old_pairs_.end());
+  std::sort(old_walls_.begin(), old_walls_.end());
+  histories_pending_ = true;
 }
 
 void DemSolver::sort_particles_by_cell() {
@@ -373,6 +422,7 @@ void DemSolver::build_neighbour_list() {
        {&nbr_tx_, &nbr_ty_, &nbr_roll_, &slot_fx_, &slot_fy_, &slot_torque_, &slot_heat_}) {
     a->assign(entries, 0.0);
   }
+  in_contact_.assign(entries, 0);
 
   // Reverse lists: for each particle, the entries where it is the partner, in entry order.
   rev_offsets_.assign(n + 1, 0);
@@ -426,61 +476,79 @@ void DemSolver::build_wall_candidates() {
 }
 
 void DemSolver::compute_loads() {
-  std::visit([this](const auto& law) { compute_loads_with(law); }, law_);
+  std::visit([this](const auto& law) { compute_loads_with(law, settings_.time_step); }, law_);
 }
 
 template <typename Law>
-void DemSolver::compute_loads_with(const Law& law) {
-  const double dt = settings_.time_step;
-  const double k_pp = settings_.particle_conductivity;
-  const double k_pw = settings_.wall_conductivity;
+void DemSolver::compute_loads_with(const Law& law, double dt) {
+  const double two_k_pp = 2.0 * settings_.particle_conductivity;
+  const double two_k_pw = 2.0 * settings_.wall_conductivity;
   const Vec2 g = settings_.gravity;
+  const bool rolling = law.has_rolling_friction();
   const auto n = static_cast<std::ptrdiff_t>(p_.size());
   std::int64_t pp_contacts = 0;
   std::int64_t pw_contacts = 0;
 
-  // Pass 1: each particle's own list entries (partner's share to the entry slots) and walls.
+  // What a partner contributes, packed in one cache line per particle: the pair loop reads
+  // one line per partner instead of eight arrays.
+  packed_.resize(p_.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    packed_[i] = {p_.x[0][i],  p_.x[1][i],   p_.v[0][i], p_.v[1][i],
+                  p_.omega[i], p_.radius[i], p_.mass[i], p_.temperature[i]};
+  }
+  const PackedParticle* pk = packed_.data();
+
+  // Pass 1: each particle's own list entries (the partner's share goes to the entry's slots)
+  // and its walls.
 #pragma omp parallel for schedule(static) reduction(+ : pp_contacts, pw_contacts)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    const Vec2 xi = p_.position(static_cast<std::size_t>(i));
-    const Vec2 vi = p_.velocity(static_cast<std::size_t>(i));
-    const double wi = p_.omega[i];
-    const double ri = p_.radius[i];
-    const double mi = p_.mass[i];
-    const double ti = p_.temperature[i];
-    const double ii_roll = p_.inertia[i] + mi * ri * ri;
+    const PackedParticle& a = pk[i];
+    const Vec2 xi{{a.x, a.y}};
+    const Vec2 vi{{a.vx, a.vy}};
+    const double ri = a.radius;
+    const double mi = a.mass;
+    const double ii_roll = rolling ? p_.inertia[i] + mi * ri * ri : 0.0;
     Vec2 f{};
     double torque = 0;
     double heat = 0;
 
     for (std::uint32_t k = nbr_offsets_[i]; k < nbr_offsets_[i + 1]; ++k) {
       const std::uint32_t j = nbr_partner_[k];
-      const Vec2 d{{p_.x[0][j] - xi[0], p_.x[1][j] - xi[1]}};
+      const PackedParticle& b = pk[j];
+      const Vec2 d{{b.x - a.x, b.y - a.y}};
       const double d2 = dot(d, d);
-      const double rj = p_.radius[j];
+      const double rj = b.radius;
       const double rsum = ri + rj;
       if (d2 >= rsum * rsum) {
-        nbr_tx_[k] = nbr_ty_[k] = nbr_roll_[k] = 0;
-        slot_fx_[k] = slot_fy_[k] = slot_torque_[k] = slot_heat_[k] = 0;
+        // Not touching: forget the history (written only when there is one to forget).
+        in_contact_[k] = 0;
+        if (nbr_tx_[k] != 0 || nbr_ty_[k] != 0 || nbr_roll_[k] != 0) {
+          nbr_tx_[k] = nbr_ty_[k] = nbr_roll_[k] = 0;
+        }
         continue;
       }
       ++pp_contacts;
+      in_contact_[k] = 1;
       const double dist = std::sqrt(d2);
-      const Vec2 nrm = (1.0 / dist) * d;
+      const double inv_dist = 1.0 / dist;
+      const Vec2 nrm = inv_dist * d;
       // Eq. 12: L is the distance from each centre to the contact plane.
-      const double li = (d2 + ri * ri - rj * rj) / (2.0 * dist);
+      const double li = 0.5 * (d2 + ri * ri - rj * rj) * inv_dist;
       const double lj = dist - li;
-      const double mj = p_.mass[j];
-      const Vec2 vj{{p_.v[0][j], p_.v[1][j]}};
-      const double wj = p_.omega[j];
+      const double mj = b.mass;
+      const Vec2 vj{{b.vx, b.vy}};
       ContactInput in;
       in.normal = nrm;
       in.overlap = rsum - dist;
-      in.relative_velocity = (vi + cross(wi, li * nrm)) - (vj + cross(wj, -lj * nrm));
-      in.relative_omega = wi - wj;
+      in.relative_velocity = (vi + cross(a.omega, li * nrm)) - (vj + cross(b.omega, -lj * nrm));
+      in.relative_omega = a.omega - b.omega;
       in.effective_mass = mi * mj / (mi + mj);
-      const double ij_roll = p_.inertia[j] + mj * rj * rj;
-      in.rolling_inertia = 1.0 / (1.0 / ii_roll + 1.0 / ij_roll);  // Ai et al. 2011, Eq. 18
+      in.rolling_inertia = 0;
+      if (rolling) {
+        const double ij_roll = p_.inertia[j] + mj * rj * rj;
+        in.rolling_inertia = ii_roll * ij_roll / (ii_roll + ij_roll);  // Ai et al. 2011, Eq. 18
+      }
       in.time_step = dt;
       ContactHistory h{{{nbr_tx_[k], nbr_ty_[k]}}, nbr_roll_[k]};
       const ContactOutput out = law(in, h);
@@ -489,14 +557,16 @@ void DemSolver::compute_loads_with(const Law& law) {
       nbr_roll_[k] = h.rolling_angle;
       const Vec2 fc = out.normal_force + out.tangential_force;
       f += fc;
-      torque += cross(li * nrm, out.tangential_force) + out.rolling_torque;  // Eq. 12 + Eq. 7
-      // Eqs. 14-15: H = 2 a k with the radius a of the circle where the two spheres intersect.
+      // Eq. 12 for each body (n x F_t with arm L), plus the rolling torque of Eq. 7.
+      const double nxft = cross(nrm, out.tangential_force);
+      torque += li * nxft + out.rolling_torque;
+      // Eqs. 14-15: H = 2 a k with a the radius of the circle where the two spheres intersect.
       const double a2 = std::max(ri * ri - li * li, 0.0);
-      const double q = 2.0 * std::sqrt(a2) * k_pp * (p_.temperature[j] - ti);
+      const double q = two_k_pp * std::sqrt(a2) * (b.temperature - a.temperature);
       heat += q;
       slot_fx_[k] = -fc[0];
       slot_fy_[k] = -fc[1];
-      slot_torque_[k] = cross(-lj * nrm, -1.0 * out.tangential_force) - out.rolling_torque;
+      slot_torque_[k] = lj * nxft - out.rolling_torque;
       slot_heat_[k] = -q;
     }
 
@@ -522,8 +592,8 @@ void DemSolver::compute_loads_with(const Law& law) {
       ContactInput in;
       in.normal = nrm;
       in.overlap = ri - dist;
-      in.relative_velocity = vi + cross(wi, dist * nrm) - wall_velocity_[wall];
-      in.relative_omega = wi;
+      in.relative_velocity = vi + cross(a.omega, dist * nrm) - wall_velocity_[wall];
+      in.relative_omega = a.omega;
       in.effective_mass = mi;
       in.rolling_inertia = ii_roll;
       in.time_step = dt;
@@ -537,7 +607,7 @@ void DemSolver::compute_loads_with(const Law& law) {
       // Eqs. 16-17: sphere against a plane, contact radius a^2 = r^2 - dist^2.
       const WallProperties& wp = walls_.walls[wall];
       double q = 0;
-      if (!wp.adiabatic) q = 2.0 * std::sqrt(ri * ri - d2) * k_pw * (wp.temperature - ti);
+      if (!wp.adiabatic) q = two_k_pw * std::sqrt(ri * ri - d2) * (wp.temperature - a.temperature);
       wall_heat_[k] = q;
       heat += q;
     }
@@ -548,7 +618,8 @@ void DemSolver::compute_loads_with(const Law& law) {
     p_.heat_rate[i] = heat;
   }
 
-  // Pass 2: the partner shares, in entry order, then body and external loads.
+  // Pass 2: the partner shares of the entries in contact, in entry order, then body and
+  // external loads.
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     double fx = p_.force[0][i];
@@ -557,6 +628,7 @@ void DemSolver::compute_loads_with(const Law& law) {
     double heat = p_.heat_rate[i];
     for (std::uint32_t r = rev_offsets_[i]; r < rev_offsets_[i + 1]; ++r) {
       const std::uint32_t k = rev_entries_[r];
+      if (!in_contact_[k]) continue;
       fx += slot_fx_[k];
       fy += slot_fy_[k];
       torque += slot_torque_[k];

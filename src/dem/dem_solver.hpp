@@ -46,8 +46,12 @@ double largest_stable_time_step(double lightest_mass, double normal_stiffness);
 
 class DemSolver {
  public:
+  struct ContactHistories;
+  // A new run on `particles` (their loads are computed here), or, with `resume`, the
+  // continuation of a saved one: the particles then carry the loads of their last step (force,
+  // torque, heat rate) and `resume` the contact springs, and the run goes on as if never stopped.
   DemSolver(const DemSettings& settings, ContactModel law, WallSet walls, ParticleStore2 particles,
-            double start_time = 0.0);
+            double start_time = 0.0, const ContactHistories* resume = nullptr);
 
   // One DEM step of settings.time_step.
   void step();
@@ -71,6 +75,16 @@ class DemSolver {
   // The same per wall feature (segment or vertex; see WallSet), for binning around a tube.
   [[nodiscard]] const std::vector<double>& feature_heat_rate() const { return feature_heat_rate_; }
 
+  // Contact histories (tangential spring, rolling angle) keyed by particle ids: particle pairs
+  // with the smaller id first and the history in its frame, and (particle id, wall feature).
+  struct ContactHistories {
+    std::vector<std::int64_t> pair_first, pair_second;
+    std::vector<double> pair_tx, pair_ty, pair_roll;
+    std::vector<std::int64_t> wall_particle, wall_feature;
+    std::vector<double> wall_tx, wall_ty, wall_roll;
+  };
+  [[nodiscard]] ContactHistories contact_histories() const;
+
   // Translational plus rotational kinetic energy of all particles [J].
   [[nodiscard]] double kinetic_energy() const;
 
@@ -80,12 +94,15 @@ class DemSolver {
 
  private:
   void rebuild();
+  struct PairRecord;
+  void collect_histories(std::vector<PairRecord>& pairs, std::vector<PairRecord>& walls) const;
   void sort_particles_by_cell();
   void build_neighbour_list();
   void build_wall_candidates();
   void compute_loads();
+  void restore_histories(const ContactHistories& h);
   template <typename Law>
-  void compute_loads_with(const Law& law);
+  void compute_loads_with(const Law& law, double dt);
   void update_walls(double t);
 
   DemSettings settings_;
@@ -96,6 +113,7 @@ class DemSolver {
   std::int64_t step_count_ = 0;
   DemStatistics stats_;
   bool rebuild_needed_ = true;
+  bool histories_pending_ = false;  // old_pairs_/old_walls_ hold histories to apply
 
   // Linked-cell grid.
   Vec2 grid_lo_{}, grid_hi_{};
@@ -110,6 +128,7 @@ class DemSolver {
   std::vector<std::uint32_t> nbr_offsets_, nbr_partner_;
   std::vector<double> nbr_tx_, nbr_ty_, nbr_roll_;
   std::vector<double> slot_fx_, slot_fy_, slot_torque_, slot_heat_;
+  std::vector<std::uint8_t> in_contact_;                  // per entry, this step
   std::vector<std::uint32_t> rev_offsets_, rev_entries_;  // entries where a particle is the partner
 
   // Wall candidates per particle (CSR), with history and heat per entry.
@@ -123,6 +142,12 @@ class DemSolver {
   double max_wall_reach_ = 0;
 
   std::vector<double> wall_heat_rate_, feature_heat_rate_;
+
+  // The particle data the pair loop reads of a partner, one cache line per particle.
+  struct alignas(64) PackedParticle {
+    double x, y, vx, vy, omega, radius, mass, temperature;
+  };
+  std::vector<PackedParticle> packed_;
 
   // Reused buffers (no allocation per step).
   struct PairRecord {

@@ -36,8 +36,8 @@ TEST(SettledBed, Case1BedIsContainedUnoverlappedAndOfTheRightDepth) {
     ASSERT_TRUE(dem::inside_segments(x, setup.domain)) << "particle " << p.id[i];
     EXPECT_GE(norm(x - tube), 0.02 + p.radius[i] - tolerance) << "particle " << p.id[i];
     for (const auto& s : setup.walls.segments) {
-      const double gap = dem::distance_to_segment(setup.walls.vertices[s[0]],
-                                                  setup.walls.vertices[s[1]], x);
+      const double gap =
+          dem::distance_to_segment(setup.walls.vertices[s[0]], setup.walls.vertices[s[1]], x);
       ASSERT_GE(gap, p.radius[i] - tolerance) << "particle " << p.id[i];
     }
   }

@@ -76,7 +76,9 @@ class LinearSpringDashpot {
         fs_(p.sliding_friction),
         fr_(p.rolling_friction),
         kr_(2.25 * p.normal_stiffness * p.rolling_friction * p.rolling_friction),
-        zeta_r_(p.rolling_damping_ratio) {}
+        zeta_r_(p.rolling_damping_ratio),
+        normal_damping_(2.0 * zeta_ * std::sqrt(kn_)),
+        tangential_damping_(2.0 * zeta_ * std::sqrt((2.0 / 7.0) * kt_)) {}
 
   // zeta = -ln e / sqrt(pi^2 + ln^2 e): damping ratio that gives restitution e for a linear
   // spring-dashpot (the logarithmic decrement).
@@ -101,34 +103,36 @@ class LinearSpringDashpot {
   [[nodiscard]] bool has_rolling_friction() const { return fr_ > 0; }
 
   // One contact: updates the history and returns the loads on the first body.
-  ContactOutput operator()(const ContactInput& in, ContactHistory& h) const {
+  // Written for the hot loop: one square root in the common (sticking, elastic-rolling-free)
+  // path besides those of the geometry, squared norms compared where a norm is not needed.
+  [[gnu::always_inline]] inline ContactOutput operator()(const ContactInput& in,
+                                                         ContactHistory& h) const {
     const Vec2 n = in.normal;
     const double vn = dot(in.relative_velocity, n);
     const Vec2 vt = in.relative_velocity - vn * n;
+    // eta = 2 zeta sqrt(m k) for both springs: one sqrt(m*) serves the two.
+    const double sqrt_m = std::sqrt(in.effective_mass);
 
     // Eq. 5: overlap pushes the first body away from the second (along -n).
-    const double eta_n = damping(zeta_, in.effective_mass, kn_);
-    const double fn_magnitude = kn_ * in.overlap + eta_n * vn;  // >0 repulsive
+    const double fn_magnitude = kn_ * in.overlap + normal_damping_ * sqrt_m * vn;  // >0 repulsive
     ContactOutput out;
     out.normal_force = -fn_magnitude * n;
     const double fn_abs = std::abs(fn_magnitude);
 
     // Eq. 6: the tangential spring stretches with the sliding velocity; the old stretch is
-    // turned into the current tangent plane, keeping its length.
-    Vec2 dt_old = h.tangential_displacement;
-    const double len_old = norm(dt_old);
-    dt_old -= dot(dt_old, n) * n;
-    const double len_proj = norm(dt_old);
-    if (len_proj > 0) dt_old *= len_old / len_proj;
-    Vec2 delta_t = dt_old + in.time_step * vt;
-    const double eta_t = damping(zeta_, (2.0 / 7.0) * in.effective_mass, kt_);
+    // projected onto the current tangent plane first (as LAMMPS's gran/hooke/history: the
+    // normal rotates by a tiny angle per step, so the length it loses is of second order).
+    Vec2 delta_t = h.tangential_displacement;
+    delta_t -= dot(delta_t, n) * n;
+    delta_t += in.time_step * vt;
+    const double eta_t = tangential_damping_ * sqrt_m;
     Vec2 ft = -kt_ * delta_t - eta_t * vt;
     // Eqs. 8, 10: Coulomb limit. The spring is reset to the stretch that the sliding force
     // implies, so that sliding stops smoothly when the drive goes away.
-    const double ft_norm = norm(ft);
+    const double ft2 = dot(ft, ft);
     const double ft_max = fs_ * fn_abs;
-    if (ft_norm > ft_max) {
-      ft *= ft_norm > 0 ? ft_max / ft_norm : 0.0;
+    if (ft2 > ft_max * ft_max) {
+      ft *= ft_max / std::sqrt(ft2);
       delta_t = (-1.0 / kt_) * (ft + eta_t * vt);
     }
     h.tangential_displacement = delta_t;
@@ -154,6 +158,8 @@ class LinearSpringDashpot {
 
  private:
   double kn_, kt_, zeta_, fs_, fr_, kr_, zeta_r_;
+  double normal_damping_;      // 2 zeta sqrt(k_n): eta_n = normal_damping_ sqrt(m*)
+  double tangential_damping_;  // 2 zeta sqrt(2/7 k_t): eta_t = tangential_damping_ sqrt(m*)
 };
 
 }  // namespace ember::dem

@@ -101,3 +101,38 @@ TEST(NeighbourSearch, ContactConductionConservesEnthalpy) {
 
 }  // namespace
 }  // namespace ember::dem
+
+namespace ember::dem {
+namespace {
+
+// Contact histories saved from a running bed and given to a new solver on the same particles
+// (with their loads) come back unchanged, and the bed carries on as the uninterrupted run does
+// (to round-off: the re-sort changes the order of each particle's sums).
+TEST(NeighbourSearch, ContactHistoriesSurviveARestart) {
+  DemSolver s = falling_bed(800);
+  s.advance(20000);  // 0.1 s: the particles have fallen into a bed
+  const DemSolver::ContactHistories saved = s.contact_histories();
+  ASSERT_GT(saved.pair_first.size(), 100U);
+  ASSERT_GT(saved.wall_particle.size(), 10U);
+  DemSolver t(s.settings(), LinearSpringDashpot(test::contact(0.9, 0.3, 5e-5)), s.walls(),
+              s.particles(), s.time(), &saved);
+  const DemSolver::ContactHistories back = t.contact_histories();
+  EXPECT_EQ(back.pair_first, saved.pair_first);
+  EXPECT_EQ(back.pair_second, saved.pair_second);
+  EXPECT_EQ(back.wall_feature, saved.wall_feature);
+  EXPECT_EQ(back.pair_tx, saved.pair_tx);
+  EXPECT_EQ(back.pair_roll, saved.pair_roll);
+  EXPECT_EQ(back.wall_ty, saved.wall_ty);
+  EXPECT_EQ(back.wall_roll, saved.wall_roll);
+  s.advance(200);
+  t.advance(200);
+  EXPECT_NEAR(t.kinetic_energy(), s.kinetic_energy(), 1e-6 * s.kinetic_energy());
+  // Same particle (by id) in both.
+  std::size_t i = 0, j = 0;
+  while (t.particles().id[i] != 0) ++i;
+  while (s.particles().id[j] != 0) ++j;
+  EXPECT_NEAR(t.particles().x[1][i], s.particles().x[1][j], 1e-12);
+}
+
+}  // namespace
+}  // namespace ember::dem
