@@ -61,7 +61,7 @@ if "$lmp" -h | sed -n '/^Installed packages:/,/^List of individual/p' | grep -qw
   parallel=omp
 else
   parallel=mpi
-  mpirun=(mpirun)
+  mpirun=(mpirun --bind-to none)  # unpinned, like ember's OpenMP threads
   [ "$(id -u)" -eq 0 ] && mpirun+=(--allow-run-as-root)
 fi
 lammps() {  # lammps T ARGS...: run LAMMPS on T threads or ranks

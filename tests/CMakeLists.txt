@@ -6,7 +6,9 @@ function(ember_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name} PRIVATE EMBER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              EMBER_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  # ctest -j2 runs two test processes on two cores: threads that spin while waiting for their
+  # team would then starve each other, so the tests' threads sleep instead.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 endfunction()
 
 set(EMBER_TEST_DIRS unit/core unit/config unit/mesh unit/dem unit/io verification/dem app

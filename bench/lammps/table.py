@@ -15,11 +15,16 @@ import sys
 LOOP = re.compile(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 BUILDS = re.compile(r"^Neighbor list builds = (\d+)")
 DANGEROUS = re.compile(r"^Dangerous builds = (\d+)")
+CPU = re.compile(r"^(\S+)% CPU use with")
 
 
 def lammps(path):
-    """(rate, contacts per particle, steps per rebuild) over the timed runs of one log."""
-    runs = []          # (loop time, steps, atoms, builds, last c_cavg)
+    """(rate, contacts per particle, steps per rebuild, CPU use %) over the timed runs of a log.
+
+    CPU use is LAMMPS's CPU time / wall time per rank: well below 100 means the ranks shared
+    the cores with something else and the timing is not to be trusted."""
+    runs = []
+    cpu = []          # (loop time, steps, atoms, builds, last c_cavg)
     header = None
     last_row = None
     pending = None
@@ -40,6 +45,10 @@ def lammps(path):
                 pending = [float(m[1]), int(m[3]), int(m[4]), None, last_row["c_cavg"]]
                 header = None
                 continue
+            m = CPU.match(line)
+            if m:
+                cpu.append(float(m[1]))
+                continue
             m = BUILDS.match(line)
             if m and pending is not None:
                 pending[3] = int(m[1])
@@ -56,7 +65,7 @@ def lammps(path):
     contacts = statistics.mean(c for *_, c in timed) / 2.0  # contact/atom counts each pair twice
     builds = sum(r[3] for r in timed)
     per_rebuild = sum(r[1] for r in timed) / builds if builds else float("inf")
-    return rate, contacts, per_rebuild
+    return rate, contacts, per_rebuild, statistics.median(cpu[1:len(runs)])
 
 
 def ember(path):
@@ -77,13 +86,16 @@ def main():
     print(f"DEM benchmark, Case 1 bed, {steps} timed steps, median of the repeats; "
           f"rolling friction off; ratio = ember / LAMMPS")
     print(f"{'state':>9} {'threads':>7} {'ember p-steps/s':>16} {'LAMMPS p-steps/s':>17} "
-          f"{'ratio':>6} {'contacts/p e|L':>15} {'steps/rebuild e|L':>18}")
+          f"{'ratio':>6} {'contacts/p e|L':>15} {'steps/rebuild e|L':>18} {'LAMMPS cpu%':>11}")
     for state in ("rest", "agitated"):
         for t in threads:
             er, ec, eb = e[(state, t)]
-            lr, lc, lb = lammps(f"{lammps_dir}/{state}_np{t}.log")
+            lr, lc, lb, lcpu = lammps(f"{lammps_dir}/{state}_np{t}.log")
             print(f"{state:>9} {t:>7} {er:>16.4g} {lr:>17.4g} {er / lr:>6.2f} "
-                  f"{ec:>7.3f}|{lc:<7.3f} {eb:>9.1f}|{lb:<8.1f}")
+                  f"{ec:>7.3f}|{lc:<7.3f} {eb:>9.1f}|{lb:<8.1f} {lcpu:>11.1f}")
+            if lcpu < 90:
+                print(f"warning: LAMMPS {state} on {t}: {lcpu:.0f}% CPU use per rank; the machine "
+                      "was busy", file=sys.stderr)
             print(f"ember-vs-lammps dem state={state} threads={t} ember_particle_steps_per_s={er:.6g} "
                   f"lammps_particle_steps_per_s={lr:.6g} ratio={er / lr:.4g}")
 

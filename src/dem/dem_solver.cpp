@@ -14,12 +14,15 @@ namespace {
 
 // Fixed-size blocks for sums over particles: the result does not depend on the thread count.
 constexpr std::size_t kSumBlock = 4096;
+// Below this many items a loop runs on one thread: waking the team costs more than the work
+// (and a few-particle test on an oversubscribed machine would spin for nothing).
+constexpr std::ptrdiff_t kThreadedMin = 2048;
 
 template <typename F>
 double deterministic_sum(std::size_t n, F&& term) {
   const std::size_t blocks = (n + kSumBlock - 1) / kSumBlock;
   std::vector<double> partial(blocks, 0.0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (static_cast<std::ptrdiff_t>(n) >= kThreadedMin)
   for (std::size_t b = 0; b < blocks; ++b) {
     double s = 0;
     const std::size_t end = std::min(n, (b + 1) * kSumBlock);
@@ -168,7 +171,7 @@ void DemSolver::step() {
 
   // Half kick and drift; the largest displacement since the last rebuild decides the next one.
   double max_d2 = 0;
-#pragma omp parallel for schedule(static) reduction(max : max_d2)
+#pragma omp parallel for schedule(static) if (n >= kThreadedMin) reduction(max : max_d2)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     if (any_frozen && frozen[i]) continue;
     const double h = 0.5 * dt / m[i];
@@ -206,7 +209,7 @@ void DemSolver::step() {
   const double* q = p_.heat_rate.data();
   const double* qext = p_.external_heat_rate.data();
   const double* cap = p_.heat_capacity.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kThreadedMin)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     if (any_frozen && frozen[i]) continue;
     const double h = 0.5 * dt / m2[i];
@@ -236,7 +239,7 @@ void DemSolver::rebuild() {
 
   // Restore the histories of the pairs still listed.
   const auto np = static_cast<std::ptrdiff_t>(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (np >= kThreadedMin)
   for (std::ptrdiff_t i = 0; i < np; ++i) {
     if (!old_pairs_.empty()) {
       for (std::uint32_t k = nbr_offsets_[i]; k < nbr_offsets_[i + 1]; ++k) {
@@ -404,7 +407,7 @@ void DemSolver::build_neighbour_list() {
 
   nbr_offsets_.assign(n + 1, 0);
   const auto np = static_cast<std::ptrdiff_t>(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (np >= kThreadedMin)
   for (std::ptrdiff_t i = 0; i < np; ++i) {
     std::uint32_t count = 0;
     visit(static_cast<std::size_t>(i), [&](std::uint32_t) { ++count; });
@@ -413,7 +416,7 @@ void DemSolver::build_neighbour_list() {
   for (std::size_t i = 0; i < n; ++i) nbr_offsets_[i + 1] += nbr_offsets_[i];
   const std::size_t entries = nbr_offsets_[n];
   nbr_partner_.resize(entries);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (np >= kThreadedMin)
   for (std::ptrdiff_t i = 0; i < np; ++i) {
     std::uint32_t k = nbr_offsets_[i];
     visit(static_cast<std::size_t>(i), [&](std::uint32_t j) { nbr_partner_[k++] = j; });
@@ -458,7 +461,7 @@ void DemSolver::build_wall_candidates() {
   };
   wall_offsets_.assign(n + 1, 0);
   const auto np = static_cast<std::ptrdiff_t>(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (np >= kThreadedMin)
   for (std::ptrdiff_t i = 0; i < np; ++i) {
     std::uint32_t count = 0;
     visit(static_cast<std::size_t>(i), [&](std::uint32_t) { ++count; });
@@ -467,7 +470,7 @@ void DemSolver::build_wall_candidates() {
   for (std::size_t i = 0; i < n; ++i) wall_offsets_[i + 1] += wall_offsets_[i];
   const std::size_t entries = wall_offsets_[n];
   wall_feature_.resize(entries);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (np >= kThreadedMin)
   for (std::ptrdiff_t i = 0; i < np; ++i) {
     std::uint32_t k = wall_offsets_[i];
     visit(static_cast<std::size_t>(i), [&](std::uint32_t f) { wall_feature_[k++] = f; });
@@ -492,7 +495,7 @@ void DemSolver::compute_loads_with(const Law& law, double dt) {
   // What a partner contributes, packed in one cache line per particle: the pair loop reads
   // one line per partner instead of eight arrays.
   packed_.resize(p_.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kThreadedMin)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     packed_[i] = {p_.x[0][i],  p_.x[1][i],   p_.v[0][i], p_.v[1][i],
                   p_.omega[i], p_.radius[i], p_.mass[i], p_.temperature[i]};
@@ -501,7 +504,7 @@ void DemSolver::compute_loads_with(const Law& law, double dt) {
 
   // Pass 1: each particle's own list entries (the partner's share goes to the entry's slots)
   // and its walls.
-#pragma omp parallel for schedule(static) reduction(+ : pp_contacts, pw_contacts)
+#pragma omp parallel for schedule(static) if (n >= kThreadedMin) reduction(+ : pp_contacts, pw_contacts)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const PackedParticle& a = pk[i];
     const Vec2 xi{{a.x, a.y}};
@@ -620,7 +623,7 @@ void DemSolver::compute_loads_with(const Law& law, double dt) {
 
   // Pass 2: the partner shares of the entries in contact, in entry order, then body and
   // external loads.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kThreadedMin)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     double fx = p_.force[0][i];
     double fy = p_.force[1][i];

@@ -21,8 +21,7 @@ WallSet box(double w, double h) {
   return walls;
 }
 
-DemSolver falling_bed(std::int64_t count) {
-  const double w = 0.03, h = 0.06;
+DemSolver falling_bed(std::int64_t count, double w = 0.03, double h = 0.06) {
   WallSet walls = box(w, h);
   std::vector<std::array<Vec2, 2>> domain;
   for (const auto& s : walls.segments)
@@ -62,10 +61,11 @@ TEST(NeighbourSearch, FindsEveryContactAfterManyRebuilds) {
 }
 
 // Results are bit-identical on 1 and 2 threads (each particle's loads summed in a fixed order).
+// 3,000 particles: above the size where the loops go parallel.
 TEST(NeighbourSearch, BitIdenticalOnOneAndTwoThreads) {
   auto run = [](int threads) {
     omp_set_num_threads(threads);
-    DemSolver s = falling_bed(900);
+    DemSolver s = falling_bed(3000, 0.06, 0.1);
     s.advance(3000);
     return s.particles();
   };
