@@ -29,12 +29,18 @@ TEST(SettledBed, Case1BedIsContainedUnoverlappedAndOfTheRightDepth) {
   ASSERT_EQ(p.size(), 17100U);  // Table 2, Case 1
   const double d = 1e-3, tolerance = 0.01 * d;
 
-  // Inside the domain and at most 1% of d into any wall segment (the tube included).
+  // Inside the domain and at most 1% of d into any wall segment (the tube included). The tube
+  // is a polygon: its flat faces lie up to R (1 - cos(pi/N)) inside the 20 mm circle.
   const Vec2 tube{{0.075, 0.08}};
+  double tube_inradius = 1.0;
+  for (const auto& s : setup.mesh.patch_segments("tube")) {
+    tube_inradius = std::min(tube_inradius, dem::distance_to_segment(s[0], s[1], tube));
+  }
+  ASSERT_NEAR(tube_inradius, 0.02, 2e-5);
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Vec2 x = p.position(i);
     ASSERT_TRUE(dem::inside_segments(x, setup.domain)) << "particle " << p.id[i];
-    EXPECT_GE(norm(x - tube), 0.02 + p.radius[i] - tolerance) << "particle " << p.id[i];
+    EXPECT_GE(norm(x - tube), tube_inradius + p.radius[i] - tolerance) << "particle " << p.id[i];
     for (const auto& s : setup.walls.segments) {
       const double gap =
           dem::distance_to_segment(setup.walls.vertices[s[0]], setup.walls.vertices[s[1]], x);
