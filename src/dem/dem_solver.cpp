@@ -22,7 +22,7 @@ template <typename F>
 double deterministic_sum(std::size_t n, F&& term) {
   const std::size_t blocks = (n + kSumBlock - 1) / kSumBlock;
   std::vector<double> partial(blocks, 0.0);
-#pragma omp parallel for schedule(static) if (static_cast<std::ptrdiff_t>(n) >= kThreadedMin)
+#pragma omp parallel for schedule(static) if (static_cast <std::ptrdiff_t>(n) >= kThreadedMin)
   for (std::size_t b = 0; b < blocks; ++b) {
     double s = 0;
     const std::size_t end = std::min(n, (b + 1) * kSumBlock);
@@ -32,6 +32,33 @@ double deterministic_sum(std::size_t n, F&& term) {
   double total = 0;
   for (double s : partial) total += s;
   return total;
+}
+
+// Half stencil of the linked cells: besides the own cell (partners after i), four of the eight
+// neighbours, so that each pair is listed once.
+constexpr int kStencil[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};
+
+// Per-particle lists in CSR form: visit(i, emit) calls emit(value) for each item of particle i,
+// in order; it is called twice (count, then fill), so the lists are built in parallel without
+// locks and come out the same whatever the thread count.
+template <typename Visit>
+void fill_lists(std::size_t n, const Visit& visit, std::vector<std::uint32_t>& offsets,
+                std::vector<std::uint32_t>& values) {
+  offsets.assign(n + 1, 0);
+  const auto np = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static) if (np >= kThreadedMin)
+  for (std::ptrdiff_t i = 0; i < np; ++i) {
+    std::uint32_t count = 0;
+    visit(static_cast<std::size_t>(i), [&](std::uint32_t) { ++count; });
+    offsets[i + 1] = count;
+  }
+  for (std::size_t i = 0; i < n; ++i) offsets[i + 1] += offsets[i];
+  values.resize(offsets[n]);
+#pragma omp parallel for schedule(static) if (np >= kThreadedMin)
+  for (std::ptrdiff_t i = 0; i < np; ++i) {
+    std::uint32_t k = offsets[i];
+    visit(static_cast<std::size_t>(i), [&](std::uint32_t v) { values[k++] = v; });
+  }
 }
 
 }  // namespace
@@ -380,8 +407,6 @@ void DemSolver::build_neighbour_list() {
   const double* x = p_.x[0].data();
   const double* y = p_.x[1].data();
   const double* r = p_.radius.data();
-  // Half stencil: the own cell (partners after i) and four of the eight neighbours.
-  static constexpr int kStencil[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};
 
   auto visit = [&](std::size_t i, auto&& emit) {
     const std::uint32_t c = particle_cell_[i];
@@ -405,22 +430,8 @@ void DemSolver::build_neighbour_list() {
     }
   };
 
-  nbr_offsets_.assign(n + 1, 0);
-  const auto np = static_cast<std::ptrdiff_t>(n);
-#pragma omp parallel for schedule(static) if (np >= kThreadedMin)
-  for (std::ptrdiff_t i = 0; i < np; ++i) {
-    std::uint32_t count = 0;
-    visit(static_cast<std::size_t>(i), [&](std::uint32_t) { ++count; });
-    nbr_offsets_[i + 1] = count;
-  }
-  for (std::size_t i = 0; i < n; ++i) nbr_offsets_[i + 1] += nbr_offsets_[i];
-  const std::size_t entries = nbr_offsets_[n];
-  nbr_partner_.resize(entries);
-#pragma omp parallel for schedule(static) if (np >= kThreadedMin)
-  for (std::ptrdiff_t i = 0; i < np; ++i) {
-    std::uint32_t k = nbr_offsets_[i];
-    visit(static_cast<std::size_t>(i), [&](std::uint32_t j) { nbr_partner_[k++] = j; });
-  }
+  fill_lists(n, visit, nbr_offsets_, nbr_partner_);
+  const std::size_t entries = nbr_partner_.size();
   for (auto* a :
        {&nbr_tx_, &nbr_ty_, &nbr_roll_, &slot_fx_, &slot_fy_, &slot_torque_, &slot_heat_}) {
     a->assign(entries, 0.0);
@@ -459,23 +470,10 @@ void DemSolver::build_wall_candidates() {
       if (d < reach) emit(f);
     }
   };
-  wall_offsets_.assign(n + 1, 0);
-  const auto np = static_cast<std::ptrdiff_t>(n);
-#pragma omp parallel for schedule(static) if (np >= kThreadedMin)
-  for (std::ptrdiff_t i = 0; i < np; ++i) {
-    std::uint32_t count = 0;
-    visit(static_cast<std::size_t>(i), [&](std::uint32_t) { ++count; });
-    wall_offsets_[i + 1] = count;
+  fill_lists(n, visit, wall_offsets_, wall_feature_);
+  for (auto* a : {&wall_tx_, &wall_ty_, &wall_roll_, &wall_heat_}) {
+    a->assign(wall_feature_.size(), 0.0);
   }
-  for (std::size_t i = 0; i < n; ++i) wall_offsets_[i + 1] += wall_offsets_[i];
-  const std::size_t entries = wall_offsets_[n];
-  wall_feature_.resize(entries);
-#pragma omp parallel for schedule(static) if (np >= kThreadedMin)
-  for (std::ptrdiff_t i = 0; i < np; ++i) {
-    std::uint32_t k = wall_offsets_[i];
-    visit(static_cast<std::size_t>(i), [&](std::uint32_t f) { wall_feature_[k++] = f; });
-  }
-  for (auto* a : {&wall_tx_, &wall_ty_, &wall_roll_, &wall_heat_}) a->assign(entries, 0.0);
 }
 
 void DemSolver::compute_loads() {
