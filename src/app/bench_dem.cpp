@@ -109,8 +109,9 @@ int bench_scaling(const BenchDemOptions& o) {
     std::uniform_real_distribution<double> u(-1, 1);
     const double m = dem::sphere_mass(d / 2, 2600);
     for (std::int64_t k = 0; k < n; ++k) {
-      const double x = (static_cast<double>(k % side) + 0.5) * spacing + 0.1 * d * u(rng);
-      const double y = (static_cast<double>(k / side) + 0.5) * spacing + 0.1 * d * u(rng);
+      const std::int64_t column = k % side, row = k / side;  // square lattice, jittered
+      const double x = (static_cast<double>(column) + 0.5) * spacing + 0.1 * d * u(rng);
+      const double y = (static_cast<double>(row) + 0.5) * spacing + 0.1 * d * u(rng);
       p.add(k, {{x, y}}, d / 2, m, dem::sphere_inertia(m, d / 2), m * 800, 273);
       p.v[0].back() = 0.1 * u(rng);
       p.v[1].back() = 0.1 * u(rng);

@@ -14,7 +14,9 @@
 #include "config/schema.hpp"
 #include "core/error.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run_cli(int argc, char** argv) {
   using namespace ember;
   CLI::App cli{"ember: CFD-DEM simulation of fluidized beds with heat transfer"};
   cli.require_subcommand(1);
@@ -87,4 +89,15 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run_cli(argc, argv);
+  } catch (...) {
+    std::fputs("error: unexpected failure\n", stderr);
+    return 1;
+  }
 }

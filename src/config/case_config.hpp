@@ -14,7 +14,7 @@
 namespace ember::config {
 
 struct MeshConfig {
-  std::filesystem::path file;  // .geo (meshed through the Gmsh API) or .msh; absolute
+  std::filesystem::path file;                // .geo (meshed through the Gmsh API) or .msh; absolute
   std::map<std::string, double> parameters;  // Gmsh .geo parameters (name -> number)
 };
 
@@ -24,8 +24,8 @@ struct WallConfig {
   bool adiabatic = true;
   double temperature = 0.0;  // [K], used when !adiabatic
   // Optional sinusoidal oscillation of the wall: displacement = amplitude * sin(2 pi f t).
-  Vec2 oscillation_amplitude{};     // [m]
-  double oscillation_frequency = 0; // [Hz]
+  Vec2 oscillation_amplitude{};      // [m]
+  double oscillation_frequency = 0;  // [Hz]
 };
 
 struct ParticleConfig {
@@ -37,14 +37,14 @@ struct ParticleConfig {
 };
 
 struct ContactConfig {
-  std::string model;                    // registry name, "linear_spring_dashpot"
-  double normal_stiffness = 0;          // k_n [N/m]
-  double tangential_stiffness_ratio = 0;// k_t / k_n, default 2/7
-  double restitution = 0;               // e, (0, 1]
-  double sliding_friction = 0;          // f_s
-  double rolling_friction = 0;          // f_r [m]
-  double rolling_damping_ratio = 0;     // zeta_r, default 0.3
-  double wall_conductivity = 0;         // k_pw [W/m/K], default = particles.conductivity
+  std::string model;                      // registry name, "linear_spring_dashpot"
+  double normal_stiffness = 0;            // k_n [N/m]
+  double tangential_stiffness_ratio = 0;  // k_t / k_n, default 2/7
+  double restitution = 0;                 // e, (0, 1]
+  double sliding_friction = 0;            // f_s
+  double rolling_friction = 0;            // f_r [m]
+  double rolling_damping_ratio = 0;       // zeta_r, default 0.3
+  double wall_conductivity = 0;           // k_pw [W/m/K], default = particles.conductivity
 };
 
 struct DemConfig {
@@ -55,10 +55,10 @@ struct DemConfig {
 
 struct FillConfig {
   std::int64_t count = 0;
-  Vec2 region_min{}, region_max{};        // insertion box [m]
+  Vec2 region_min{}, region_max{};  // insertion box [m]
   std::uint64_t seed = 1;
-  double settle_kinetic_energy = 0;       // mean kinetic energy per particle to stop at [J]
-  double max_time = 0;                    // give up settling after this simulated time [s]
+  double settle_kinetic_energy = 0;  // mean kinetic energy per particle to stop at [J]
+  double max_time = 0;               // give up settling after this simulated time [s]
 };
 
 struct RestartConfig {

@@ -351,7 +351,7 @@ class Reader {
                        fmt::join(key.choices, ", ")));
     }
     // Relative to the case file's folder, so a case runs the same from any working folder.
-    const fs::path absolute = (folder_ / given).lexically_normal();
+    fs::path absolute = (folder_ / given).lexically_normal();
     if (key.must_exist) {
       std::error_code ec;
       if (!fs::exists(absolute, ec)) {

@@ -120,9 +120,8 @@ void assign(T& out, const Value& v) {
 
 template <class T>
 Value to_value(const T& x) {
-  if constexpr (std::is_same_v<T, bool>) {
-    return x;
-  } else if constexpr (std::is_integral_v<T>) {
+  // Integers (but not bool) are held as int64; everything else as it is.
+  if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
     return static_cast<std::int64_t>(x);
   } else {
     return x;

@@ -71,7 +71,7 @@ double largest_stable_time_step(double lightest_mass, double normal_stiffness) {
 DemSolver::DemSolver(const DemSettings& settings, ContactModel law, WallSet walls,
                      ParticleStore2 particles, double start_time, const ContactHistories* resume)
     : settings_(settings),
-      law_(std::move(law)),
+      law_(law),
       walls_(std::move(walls)),
       p_(std::move(particles)),
       time_(start_time) {

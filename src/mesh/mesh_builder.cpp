@@ -253,7 +253,8 @@ Mesh build_mesh(MeshInput input) {
     mesh.face_nodes.push_back(own.b);
     mesh.face_node_offsets.push_back(static_cast<int>(mesh.face_nodes.size()));
     mesh.owner.push_back(own.cell);
-    mesh.cell_faces[static_cast<std::size_t>(mesh.cell_face_offsets[own.cell] + own.local)] = f;
+    mesh.cell_faces[static_cast<std::size_t>(mesh.cell_face_offsets[own.cell]) +
+                    static_cast<std::size_t>(own.local)] = f;
     return f;
   };
   for (const InternalFace& face : internal) {
@@ -261,7 +262,8 @@ Mesh build_mesh(MeshInput input) {
     const HalfEdge& nei = half_edges[face.first + 1];
     const int f = add_face(own);
     mesh.neighbour.push_back(nei.cell);
-    mesh.cell_faces[static_cast<std::size_t>(mesh.cell_face_offsets[nei.cell] + nei.local)] = f;
+    mesh.cell_faces[static_cast<std::size_t>(mesh.cell_face_offsets[nei.cell]) +
+                    static_cast<std::size_t>(nei.local)] = f;
   }
   for (std::size_t p = 0; p < mesh.patches.size(); ++p) {
     mesh.patches[p].start = mesh.n_faces();
