@@ -221,36 +221,9 @@ void DemSolver::step() {
   }
   if (rebuild_needed_ || std::sqrt(max_d2) + max_wall > 0.5 * settings_.skin) rebuild();
 
-  compute_loads();
-
-  // Second half kick and Eq. 13 for the temperature.
-  double* vx2 = p_.v[0].data();
-  double* vy2 = p_.v[1].data();
-  double* w2 = p_.omega.data();
-  const double* fx2 = p_.force[0].data();
-  const double* fy2 = p_.force[1].data();
-  const double* tq2 = p_.torque.data();
-  const double* m2 = p_.mass.data();
-  const double* in2 = p_.inertia.data();
-  double* temp = p_.temperature.data();
-  const double* q = p_.heat_rate.data();
-  const double* qext = p_.external_heat_rate.data();
-  const double* cap = p_.heat_capacity.data();
-#pragma omp parallel for schedule(static) if (n >= kThreadedMin)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (any_frozen && frozen[i]) continue;
-    const double h = 0.5 * dt / m2[i];
-    vx2[i] += h * fx2[i];
-    vy2[i] += h * fy2[i];
-    w2[i] += 0.5 * dt * tq2[i] / in2[i];
-    temp[i] += dt * (q[i] + qext[i]) / cap[i];
-  }
-  if (any_frozen) {
-    // Held particles still exchange heat.
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
-      if (frozen[i]) temp[i] += dt * (q[i] + qext[i]) / cap[i];
-    }
-  }
+  // Loads at the new positions, with the second half kick and Eq. 13 for the temperature
+  // done particle by particle as soon as its loads are summed.
+  compute_loads(true);
 }
 
 void DemSolver::rebuild() {
@@ -476,12 +449,17 @@ void DemSolver::build_wall_candidates() {
   }
 }
 
-void DemSolver::compute_loads() {
-  std::visit([this](const auto& law) { compute_loads_with(law, settings_.time_step); }, law_);
+void DemSolver::compute_loads(bool finish_step) {
+  std::visit(
+      [this, finish_step](const auto& law) {
+        compute_loads_with(law, settings_.time_step, finish_step);
+      },
+      law_);
 }
 
 template <typename Law>
-void DemSolver::compute_loads_with(const Law& law, double dt) {
+void DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step) {
+  const bool any_frozen = !frozen.empty();
   const double two_k_pp = 2.0 * settings_.particle_conductivity;
   const double two_k_pw = 2.0 * settings_.wall_conductivity;
   const Vec2 g = settings_.gravity;
@@ -640,6 +618,18 @@ void DemSolver::compute_loads_with(const Law& law, double dt) {
     p_.force[1][i] = fy + p_.mass[i] * g[1] + p_.external_force[1][i];
     p_.torque[i] = torque;
     p_.heat_rate[i] = heat;
+
+    if (finish_step) {
+      // Second half kick of velocity Verlet; explicit Euler for Eq. 13 (held particles too).
+      const double heat_in = heat + p_.external_heat_rate[i];
+      p_.temperature[i] += dt * heat_in / p_.heat_capacity[i];
+      if (!(any_frozen && frozen[i])) {
+        const double h = 0.5 * dt / p_.mass[i];
+        p_.v[0][i] += h * p_.force[0][i];
+        p_.v[1][i] += h * p_.force[1][i];
+        p_.omega[i] += 0.5 * dt * torque / p_.inertia[i];
+      }
+    }
   }
 
   // Heat from each wall, summed in particle order (deterministic).

@@ -99,10 +99,11 @@ class DemSolver {
   void sort_particles_by_cell();
   void build_neighbour_list();
   void build_wall_candidates();
-  void compute_loads();
+  // finish_step: also the second half kick and the temperature update of step().
+  void compute_loads(bool finish_step = false);
   void restore_histories(const ContactHistories& h);
   template <typename Law>
-  void compute_loads_with(const Law& law, double dt);
+  void compute_loads_with(const Law& law, double dt, bool finish_step);
   void update_walls(double t);
 
   DemSettings settings_;
