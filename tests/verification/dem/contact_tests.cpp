@@ -141,6 +141,60 @@ TEST(ContactLaw, RollingFrictionStopsSphereInPredictedTime) {
   EXPECT_NEAR(t_stop, t_expected, 0.02 * t_expected);
 }
 
+// A tube drawn as a polygon of 84 faces acts as a smooth cylinder. A frictionless particle
+// released at rest at 5 degrees from the top slides down the outside of a smooth cylinder, leaves
+// it where gravity can no longer hold it on the circle, cos(theta_s) = 2/3 cos(theta_0)
+// (energy, and the centripetal condition g cos(theta) = v^2 / R_c with R_c = R + r; without
+// friction it does not spin), then flies on a parabola. The particle on the polygon must lose
+// no energy to the vertices, and get one radius away from the tube at the angle where the
+// smooth-cylinder particle does (over each vertex it hops by a few percent of its radius: the
+// faceting of the polygon).
+TEST(ContactLaw, PolygonalTubeActsAsSmoothCylinder) {
+  const double big_r = 0.02, g = 9.81, theta0 = 5.0 * std::numbers::pi / 180;
+  const int faces = 84;
+  WallSet tube;
+  for (int k = 0; k < faces; ++k) {
+    const double phi = 2 * std::numbers::pi * k / faces;
+    tube.vertices.push_back({{big_r * std::cos(phi), big_r * std::sin(phi)}});
+  }
+  std::vector<std::array<std::uint32_t, 2>> segs;
+  for (int k = 0; k < faces; ++k) {
+    segs.push_back({static_cast<std::uint32_t>(k), static_cast<std::uint32_t>((k + 1) % faces)});
+  }
+  WallProperties props;
+  props.name = "tube";
+  tube.add_wall(props, segs);
+  tube.finalize();
+  const double rc = big_r + kRadius;
+
+  // The smooth cylinder: separation angle, then the parabola up to distance rc + r.
+  const double theta_s = std::acos(2.0 / 3.0 * std::cos(theta0));
+  const double v_s = std::sqrt(2 * g * rc * (std::cos(theta0) - std::cos(theta_s)));
+  Vec2 x{{rc * std::sin(theta_s), rc * std::cos(theta_s)}};
+  Vec2 v{{v_s * std::cos(theta_s), -v_s * std::sin(theta_s)}};
+  while (norm(x) < rc + kRadius) {
+    x += 1e-7 * v;
+    v[1] -= 1e-7 * g;
+  }
+  const double theta_away = std::atan2(x[0], x[1]);
+
+  const double m = sphere_mass(kRadius, test::kDensity);
+  const double rest = rc - m * g * std::cos(theta0) / 1e4;  // resting overlap m g cos / k_n
+  const Vec2 start{{rest * std::sin(theta0), rest * std::cos(theta0)}};
+  DemSolver s(settings(1e-6, {{0, -g}}), LinearSpringDashpot(contact(0.5, 0.0)), std::move(tube),
+              one_particle(start, {{0, 0}}));
+  auto energy = [&] {  // per unit mass
+    const auto& p = s.particles();
+    return 0.5 * (p.v[0][0] * p.v[0][0] + p.v[1][0] * p.v[1][0]) + g * p.x[1][0];
+  };
+  const double e0 = energy();
+  while (s.time() < 0.5 && norm(s.particles().position(0)) < rc + kRadius) s.step();
+  const Vec2 away = s.particles().position(0);
+  EXPECT_NEAR(std::atan2(away[0], away[1]), theta_away, 1.5 * std::numbers::pi / 180)
+      << "smooth cylinder: " << theta_away * 180 / std::numbers::pi << " deg";
+  EXPECT_NEAR(energy(), e0, 0.005 * e0);
+}
+
 // Eq. 36: a tenth of T_s = 2 pi sqrt(m/k_n).
 TEST(ContactLaw, LargestStableStepIsTenthOfOscillationPeriod) {
   const double m = 1.361e-6, k = 1e4;
