@@ -34,6 +34,10 @@ double deterministic_sum(std::size_t n, F&& term) {
   return total;
 }
 
+// Cell rows per band of the pair loop: any fixed number works (the results depend on it, not
+// on the thread count); a few rows keep many bands for the threads to share.
+constexpr std::size_t kBandRows = 2;
+
 // Half stencil of the linked cells: besides the own cell (partners after i), four of the eight
 // neighbours, so that each pair is listed once.
 constexpr int kStencil[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};
@@ -405,21 +409,17 @@ void DemSolver::build_neighbour_list() {
 
   fill_lists(n, visit, nbr_offsets_, nbr_partner_);
   const std::size_t entries = nbr_partner_.size();
-  for (auto* a :
-       {&nbr_tx_, &nbr_ty_, &nbr_roll_, &slot_fx_, &slot_fy_, &slot_torque_, &slot_heat_}) {
-    a->assign(entries, 0.0);
-  }
-  in_contact_.assign(entries, 0);
+  for (auto* a : {&nbr_tx_, &nbr_ty_, &nbr_roll_}) a->assign(entries, 0.0);
 
-  // Reverse lists: for each particle, the entries where it is the partner, in entry order.
-  rev_offsets_.assign(n + 1, 0);
-  for (std::size_t k = 0; k < entries; ++k) ++rev_offsets_[nbr_partner_[k] + 1];
-  for (std::size_t i = 0; i < n; ++i) rev_offsets_[i + 1] += rev_offsets_[i];
-  rev_entries_.resize(entries);
-  std::vector<std::uint32_t> fill(rev_offsets_.begin(), rev_offsets_.end() - 1);
-  for (std::size_t k = 0; k < entries; ++k) {
-    rev_entries_[fill[nbr_partner_[k]]++] = static_cast<std::uint32_t>(k);
+  // Bands of kBandRows cell rows, as particle ranges (see compute_loads_with).
+  const auto rows = static_cast<std::size_t>(ny_);
+  const std::size_t bands = (rows + kBandRows - 1) / kBandRows;
+  band_start_.resize(bands + 1);
+  for (std::size_t b = 0; b < bands; ++b) {
+    band_start_[b] = cell_start_[b * kBandRows * static_cast<std::size_t>(nx_)];
   }
+  band_start_[bands] = static_cast<std::uint32_t>(n);
+
   stats_.neighbour_pairs = static_cast<std::int64_t>(entries);
 }
 
@@ -450,11 +450,9 @@ void DemSolver::build_wall_candidates() {
 }
 
 void DemSolver::compute_loads(bool finish_step) {
-  std::visit(
-      [this, finish_step](const auto& law) {
-        compute_loads_with(law, settings_.time_step, finish_step);
-      },
-      law_);
+  std::visit([this, finish_step](
+                 const auto& law) { compute_loads_with(law, settings_.time_step, finish_step); },
+             law_);
 }
 
 template <typename Law>
@@ -469,86 +467,101 @@ void DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step) 
   std::int64_t pw_contacts = 0;
 
   // What a partner contributes, packed in one cache line per particle: the pair loop reads
-  // one line per partner instead of eight arrays.
+  // one line per partner instead of eight arrays. Loads accumulate in `load_` likewise.
   packed_.resize(p_.size());
+  load_.resize(p_.size());
 #pragma omp parallel for schedule(static) if (n >= kThreadedMin)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     packed_[i] = {p_.x[0][i],  p_.x[1][i],   p_.v[0][i], p_.v[1][i],
                   p_.omega[i], p_.radius[i], p_.mass[i], p_.temperature[i]};
+    load_[i] = {};
   }
   const PackedParticle* pk = packed_.data();
+  Load* load = load_.data();
 
-  // Pass 1: each particle's own list entries (the partner's share goes to the entry's slots)
-  // and its walls.
-#pragma omp parallel for schedule(static) if (n >= kThreadedMin) reduction(+ : pp_contacts, pw_contacts)
+  // Particle pairs, Newton's third law applied at once (each pair computed once, its loads
+  // added to both bodies). The particles are sorted by cell, so a band of kBandRows cell rows
+  // is a range of particles whose partners lie in the band or in the band above (half
+  // stencil). Even bands run in parallel, then odd ones: no two threads write one particle,
+  // and every particle's sum comes in the same order whatever the number of threads.
+  const std::size_t bands = band_start_.size() - 1;
+  for (std::size_t parity = 0; parity < 2; ++parity) {
+    const auto half = static_cast<std::ptrdiff_t>((bands + 1 - parity) / 2);
+#pragma omp parallel for schedule(dynamic, 1) if (n >= kThreadedMin) reduction(+ : pp_contacts)
+    for (std::ptrdiff_t hb = 0; hb < half; ++hb) {
+      const std::size_t band = 2 * static_cast<std::size_t>(hb) + parity;
+      for (std::uint32_t i = band_start_[band]; i < band_start_[band + 1]; ++i) {
+        const PackedParticle& a = pk[i];
+        Load acc = load[i];
+        for (std::uint32_t k = nbr_offsets_[i]; k < nbr_offsets_[i + 1]; ++k) {
+          const std::uint32_t j = nbr_partner_[k];
+          const PackedParticle& b = pk[j];
+          const Vec2 d{{b.x - a.x, b.y - a.y}};
+          const double d2 = dot(d, d);
+          const double rsum = a.radius + b.radius;
+          if (d2 >= rsum * rsum) {
+            // Not touching: forget the history (written only when there is one to forget).
+            if (nbr_tx_[k] != 0 || nbr_ty_[k] != 0 || nbr_roll_[k] != 0) {
+              nbr_tx_[k] = nbr_ty_[k] = nbr_roll_[k] = 0;
+            }
+            continue;
+          }
+          ++pp_contacts;
+          const double dist = std::sqrt(d2);
+          const double inv_dist = 1.0 / dist;
+          const Vec2 nrm = inv_dist * d;
+          // Eq. 12: L is the distance from each centre to the plane of the contact circle.
+          const double li = 0.5 * (d2 + a.radius * a.radius - b.radius * b.radius) * inv_dist;
+          const double lj = dist - li;
+          ContactInput in;
+          in.normal = nrm;
+          in.overlap = rsum - dist;
+          in.relative_velocity = (Vec2{{a.vx, a.vy}} + cross(a.omega, li * nrm)) -
+                                 (Vec2{{b.vx, b.vy}} + cross(b.omega, -lj * nrm));
+          in.relative_omega = a.omega - b.omega;
+          in.effective_mass = a.mass * b.mass / (a.mass + b.mass);
+          in.rolling_inertia = 0;
+          if (rolling) {
+            const double ii = p_.inertia[i] + a.mass * a.radius * a.radius;
+            const double ij = p_.inertia[j] + b.mass * b.radius * b.radius;
+            in.rolling_inertia = ii * ij / (ii + ij);  // Ai et al. 2011, Eq. 18
+          }
+          in.time_step = dt;
+          ContactHistory h{{{nbr_tx_[k], nbr_ty_[k]}}, nbr_roll_[k]};
+          const ContactOutput out = law(in, h);
+          nbr_tx_[k] = h.tangential_displacement[0];
+          nbr_ty_[k] = h.tangential_displacement[1];
+          nbr_roll_[k] = h.rolling_angle;
+          const Vec2 fc = out.normal_force + out.tangential_force;
+          // Eq. 12 for each body (arm L times n x F_t), plus the rolling torque of Eq. 7.
+          const double nxft = cross(nrm, out.tangential_force);
+          // Eqs. 14-15: H = 2 a k with a the radius of the circle where the spheres intersect.
+          const double a2 = std::max(a.radius * a.radius - li * li, 0.0);
+          const double q = two_k_pp * std::sqrt(a2) * (b.temperature - a.temperature);
+          acc.fx += fc[0];
+          acc.fy += fc[1];
+          acc.torque += li * nxft + out.rolling_torque;
+          acc.heat += q;
+          Load& other = load[j];
+          other.fx -= fc[0];
+          other.fy -= fc[1];
+          other.torque += lj * nxft - out.rolling_torque;
+          other.heat -= q;
+        }
+        load[i] = acc;
+      }
+    }
+  }
+
+  // Walls, gravity and the external loads, per particle; then the end of the step.
+#pragma omp parallel for schedule(static) if (n >= kThreadedMin) reduction(+ : pw_contacts)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const PackedParticle& a = pk[i];
+    Vec2 f{{load[i].fx, load[i].fy}};
+    double torque = load[i].torque;
+    double heat = load[i].heat;
     const Vec2 xi{{a.x, a.y}};
-    const Vec2 vi{{a.vx, a.vy}};
     const double ri = a.radius;
-    const double mi = a.mass;
-    const double ii_roll = rolling ? p_.inertia[i] + mi * ri * ri : 0.0;
-    Vec2 f{};
-    double torque = 0;
-    double heat = 0;
-
-    for (std::uint32_t k = nbr_offsets_[i]; k < nbr_offsets_[i + 1]; ++k) {
-      const std::uint32_t j = nbr_partner_[k];
-      const PackedParticle& b = pk[j];
-      const Vec2 d{{b.x - a.x, b.y - a.y}};
-      const double d2 = dot(d, d);
-      const double rj = b.radius;
-      const double rsum = ri + rj;
-      if (d2 >= rsum * rsum) {
-        // Not touching: forget the history (written only when there is one to forget).
-        in_contact_[k] = 0;
-        if (nbr_tx_[k] != 0 || nbr_ty_[k] != 0 || nbr_roll_[k] != 0) {
-          nbr_tx_[k] = nbr_ty_[k] = nbr_roll_[k] = 0;
-        }
-        continue;
-      }
-      ++pp_contacts;
-      in_contact_[k] = 1;
-      const double dist = std::sqrt(d2);
-      const double inv_dist = 1.0 / dist;
-      const Vec2 nrm = inv_dist * d;
-      // Eq. 12: L is the distance from each centre to the contact plane.
-      const double li = 0.5 * (d2 + ri * ri - rj * rj) * inv_dist;
-      const double lj = dist - li;
-      const double mj = b.mass;
-      const Vec2 vj{{b.vx, b.vy}};
-      ContactInput in;
-      in.normal = nrm;
-      in.overlap = rsum - dist;
-      in.relative_velocity = (vi + cross(a.omega, li * nrm)) - (vj + cross(b.omega, -lj * nrm));
-      in.relative_omega = a.omega - b.omega;
-      in.effective_mass = mi * mj / (mi + mj);
-      in.rolling_inertia = 0;
-      if (rolling) {
-        const double ij_roll = p_.inertia[j] + mj * rj * rj;
-        in.rolling_inertia = ii_roll * ij_roll / (ii_roll + ij_roll);  // Ai et al. 2011, Eq. 18
-      }
-      in.time_step = dt;
-      ContactHistory h{{{nbr_tx_[k], nbr_ty_[k]}}, nbr_roll_[k]};
-      const ContactOutput out = law(in, h);
-      nbr_tx_[k] = h.tangential_displacement[0];
-      nbr_ty_[k] = h.tangential_displacement[1];
-      nbr_roll_[k] = h.rolling_angle;
-      const Vec2 fc = out.normal_force + out.tangential_force;
-      f += fc;
-      // Eq. 12 for each body (n x F_t with arm L), plus the rolling torque of Eq. 7.
-      const double nxft = cross(nrm, out.tangential_force);
-      torque += li * nxft + out.rolling_torque;
-      // Eqs. 14-15: H = 2 a k with a the radius of the circle where the two spheres intersect.
-      const double a2 = std::max(ri * ri - li * li, 0.0);
-      const double q = two_k_pp * std::sqrt(a2) * (b.temperature - a.temperature);
-      heat += q;
-      slot_fx_[k] = -fc[0];
-      slot_fy_[k] = -fc[1];
-      slot_torque_[k] = lj * nxft - out.rolling_torque;
-      slot_heat_[k] = -q;
-    }
-
     for (std::uint32_t k = wall_offsets_[i]; k < wall_offsets_[i + 1]; ++k) {
       const std::uint32_t feature = wall_feature_[k];
       const std::uint32_t wall = walls_.feature_wall(feature);
@@ -571,10 +584,10 @@ void DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step) 
       ContactInput in;
       in.normal = nrm;
       in.overlap = ri - dist;
-      in.relative_velocity = vi + cross(a.omega, dist * nrm) - wall_velocity_[wall];
+      in.relative_velocity = Vec2{{a.vx, a.vy}} + cross(a.omega, dist * nrm) - wall_velocity_[wall];
       in.relative_omega = a.omega;
-      in.effective_mass = mi;
-      in.rolling_inertia = ii_roll;
+      in.effective_mass = a.mass;
+      in.rolling_inertia = rolling ? p_.inertia[i] + a.mass * ri * ri : 0.0;
       in.time_step = dt;
       ContactHistory h{{{wall_tx_[k], wall_ty_[k]}}, wall_roll_[k]};
       const ContactOutput out = law(in, h);
@@ -591,42 +604,21 @@ void DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step) 
       heat += q;
     }
 
-    p_.force[0][i] = f[0];
-    p_.force[1][i] = f[1];
-    p_.torque[i] = torque;
-    p_.heat_rate[i] = heat;
-  }
-
-  // Pass 2: the partner shares of the entries in contact, in entry order, then body and
-  // external loads.
-#pragma omp parallel for schedule(static) if (n >= kThreadedMin)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    double fx = p_.force[0][i];
-    double fy = p_.force[1][i];
-    double torque = p_.torque[i];
-    double heat = p_.heat_rate[i];
-    for (std::uint32_t r = rev_offsets_[i]; r < rev_offsets_[i + 1]; ++r) {
-      const std::uint32_t k = rev_entries_[r];
-      if (!in_contact_[k]) continue;
-      fx += slot_fx_[k];
-      fy += slot_fy_[k];
-      torque += slot_torque_[k];
-      heat += slot_heat_[k];
-    }
     // Eq. 1: gravity and the loads from the gas (drag, buoyancy) held over the sub-steps.
-    p_.force[0][i] = fx + p_.mass[i] * g[0] + p_.external_force[0][i];
-    p_.force[1][i] = fy + p_.mass[i] * g[1] + p_.external_force[1][i];
+    const double fx = f[0] + a.mass * g[0] + p_.external_force[0][i];
+    const double fy = f[1] + a.mass * g[1] + p_.external_force[1][i];
+    p_.force[0][i] = fx;
+    p_.force[1][i] = fy;
     p_.torque[i] = torque;
     p_.heat_rate[i] = heat;
 
     if (finish_step) {
       // Second half kick of velocity Verlet; explicit Euler for Eq. 13 (held particles too).
-      const double heat_in = heat + p_.external_heat_rate[i];
-      p_.temperature[i] += dt * heat_in / p_.heat_capacity[i];
+      p_.temperature[i] += dt * (heat + p_.external_heat_rate[i]) / p_.heat_capacity[i];
       if (!(any_frozen && frozen[i])) {
-        const double h = 0.5 * dt / p_.mass[i];
-        p_.v[0][i] += h * p_.force[0][i];
-        p_.v[1][i] += h * p_.force[1][i];
+        const double h = 0.5 * dt / a.mass;
+        p_.v[0][i] += h * fx;
+        p_.v[1][i] += h * fy;
         p_.omega[i] += 0.5 * dt * torque / p_.inertia[i];
       }
     }

@@ -10,9 +10,9 @@
 // last build. At each rebuild the particles are re-sorted by cell so that neighbours sit close in
 // memory; contact histories follow their pair by particle id.
 //
-// Determinism: every particle's loads are summed by one thread in a fixed order (its own list
-// entries, then the entries where it is the partner, then its walls), so results are
-// bit-identical whatever the number of OpenMP threads.
+// Determinism: the pair loop runs over fixed bands of cell rows, even bands in parallel and
+// then odd ones, so every particle's loads are summed in an order that does not depend on the
+// number of OpenMP threads: results are bit-identical on any thread count.
 #pragma once
 
 #include <cstdint>
@@ -124,13 +124,11 @@ class DemSolver {
       cell_start_;  // particles of cell c: [cell_start_[c], cell_start_[c+1])
   std::vector<std::uint32_t> wall_cell_offsets_, wall_cell_features_;  // features near each cell
 
-  // Half neighbour list (CSR by particle) with the contact history and the partner's share of
-  // the loads per entry.
+  // Half neighbour list (CSR by particle) with the contact history per entry.
   std::vector<std::uint32_t> nbr_offsets_, nbr_partner_;
   std::vector<double> nbr_tx_, nbr_ty_, nbr_roll_;
-  std::vector<double> slot_fx_, slot_fy_, slot_torque_, slot_heat_;
-  std::vector<std::uint8_t> in_contact_;                  // per entry, this step
-  std::vector<std::uint32_t> rev_offsets_, rev_entries_;  // entries where a particle is the partner
+  // First particle of each band of cell rows (the pair loop's unit of parallel work).
+  std::vector<std::uint32_t> band_start_;
 
   // Wall candidates per particle (CSR), with history and heat per entry.
   std::vector<std::uint32_t> wall_offsets_, wall_feature_;
@@ -149,6 +147,11 @@ class DemSolver {
     double x, y, vx, vy, omega, radius, mass, temperature;
   };
   std::vector<PackedParticle> packed_;
+  // Loads summed by the pair loop, one 32-byte record per particle.
+  struct Load {
+    double fx = 0, fy = 0, torque = 0, heat = 0;
+  };
+  std::vector<Load> load_;
 
   // Reused buffers (no allocation per step).
   struct PairRecord {
