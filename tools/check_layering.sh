@@ -7,6 +7,7 @@ declare -A allowed=(
   [core]="core"
   [config]="core config"
   [mesh]="core mesh"
+  [cfd]="core mesh cfd"
   [dem]="core mesh dem"
   [io]="core mesh dem io"
   [app]="core config mesh dem io app"

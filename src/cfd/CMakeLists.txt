@@ -1,0 +1,6 @@
+# The gas solver: fields, gradients, boundary conditions, linear solvers, discretisation, SIMPLEC.
+# Depends on core and mesh only (tools/check_layering.sh).
+find_package(Eigen3 REQUIRED)
+add_library(ember_cfd linear_system.cpp linear_solver.cpp gradient.cpp boundary_condition.cpp
+                      convection_scheme.cpp discretisation.cpp scalar_transport.cpp simplec.cpp)
+target_link_libraries(ember_cfd PUBLIC ember_mesh Eigen3::Eigen)

@@ -1,0 +1,45 @@
+// Convection schemes: the face value phi_f of a convected quantity, from the upwind cell U and
+// the downwind cell D. The matrix always takes the upwind value (diagonally dominant, Patankar
+// Sec. 5.2); a higher-order scheme enters by deferred correction, an explicit source
+// F (phi_f^scheme - phi_f^upwind) lagged by one iteration (Khosla & Rubin 1974; Ferziger & Peric
+// Sec. 5.4.2), so it is exact at convergence and the matrix stays an M-matrix.
+// Registry (convection_scheme.cpp):
+//   upwind         phi_f = phi_U                                  (first order)
+//   central        phi_f = w phi_U + (1 - w) phi_D                (second order; unbounded)
+//   linear_upwind  phi_f = phi_U + grad phi_U . (x_f - x_U)       (second order; the
+//                  gradient-reconstructed upwind-biased scheme for unstructured cells, Moukalled
+//                  et al. Sec. 11.4 "second order upwind"; OpenFOAM's linearUpwind)
+// Usage: `convection: linear_upwind`. Limitations: no limiter yet (the scheme is unbounded near
+// steep fronts; a bounded variant is a new registry line).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/vec.hpp"
+
+namespace ember::cfd {
+
+struct FaceStencil {
+  double phi_upwind = 0.0;
+  double phi_downwind = 0.0;
+  double weight_upwind = 1.0;  // linear interpolation weight of the upwind cell
+  Vec3 grad_upwind{};
+  Vec3 to_face{};  // x_f - x_U
+};
+
+class ConvectionScheme {
+ public:
+  virtual ~ConvectionScheme() = default;
+  [[nodiscard]] virtual double face_value(const FaceStencil& s) const = 0;
+  // Upwind needs no correction pass.
+  [[nodiscard]] virtual bool is_upwind() const { return false; }
+  [[nodiscard]] virtual bool needs_gradient() const { return false; }
+};
+
+[[nodiscard]] std::unique_ptr<ConvectionScheme> make_convection_scheme(std::string_view name);
+[[nodiscard]] std::vector<std::string> convection_scheme_names();
+
+}  // namespace ember::cfd

@@ -1,0 +1,151 @@
+#include "cfd/discretisation.hpp"
+
+#include <algorithm>
+
+namespace ember::cfd {
+namespace {
+
+// The implicit coefficient |S|^2 / (d . S) and the explicit vector k = S - d |S|^2 / (d . S).
+struct Decomposition {
+  double delta;
+  Vec3 k;
+};
+
+Decomposition over_relaxed(const mesh::Mesh& m, int f) {
+  const Vec3& s = m.face_area_vectors[f];
+  const Vec3& d = m.face_deltas[f];
+  const double s2 = dot(s, s);
+  const double ds = dot(d, s);
+  return {s2 / ds, s - d * (s2 / ds)};
+}
+
+// The part of the owner-to-face vector along the face, t = d - (d . n) n: the normal
+// gradient of a boundary face is taken from the point x_f - (d . n) n on the face normal through
+// x_f, phi there = phi_P + grad phi_P . t (Moukalled et al. Sec. 8.6.3).
+Vec3 boundary_skew(const mesh::Mesh& m, int f) {
+  const Vec3 n = m.face_area_vectors[f] * (1.0 / m.face_areas[f]);
+  const Vec3& d = m.face_deltas[f];
+  return d - n * dot(d, n);
+}
+
+Vec3 face_gradient(const mesh::Mesh& m, std::span<const Vec3> grad, int f) {
+  const double w = m.face_weights[f];
+  return grad[m.owner[f]] * w + grad[m.neighbour[f]] * (1.0 - w);
+}
+
+}  // namespace
+
+void add_diffusion(const mesh::Mesh& m, std::span<const double> gamma,
+                   const BoundaryCoefficients& bc, std::span<const Vec3> grad, LinearSystem& sys) {
+  const int ni = m.n_internal_faces();
+  for (int f = 0; f < ni; ++f) {
+    const int p = m.owner[f];
+    const int n = m.neighbour[f];
+    const auto [delta, k] = over_relaxed(m, f);
+    const double d = gamma[f] * delta;
+    sys.diag[p] += d;
+    sys.diag[n] += d;
+    sys.upper[f] -= d;
+    sys.lower[f] -= d;
+    if (!grad.empty()) {
+      const double correction = gamma[f] * dot(k, face_gradient(m, grad, f));
+      sys.source[p] += correction;
+      sys.source[n] -= correction;
+    }
+  }
+  for (int f = ni; f < m.n_faces(); ++f) {
+    const int b = f - ni;
+    const double ga = gamma[f] * m.face_areas[f];
+    const int p = m.owner[f];
+    sys.diag[p] -= ga * bc.gradient_internal[b];
+    sys.source[p] += ga * bc.gradient_boundary[b];
+    if (!grad.empty()) {
+      sys.source[p] += ga * bc.gradient_internal[b] * dot(grad[p], boundary_skew(m, f));
+    }
+  }
+}
+
+void diffusive_flux(const mesh::Mesh& m, std::span<const double> gamma,
+                    const BoundaryCoefficients& bc, std::span<const double> phi,
+                    std::span<const Vec3> grad, std::span<double> flux) {
+  const int ni = m.n_internal_faces();
+  for (int f = 0; f < ni; ++f) {
+    const auto [delta, k] = over_relaxed(m, f);
+    double value = gamma[f] * delta * (phi[m.neighbour[f]] - phi[m.owner[f]]);
+    if (!grad.empty()) value += gamma[f] * dot(k, face_gradient(m, grad, f));
+    flux[f] = value;
+  }
+  for (int f = ni; f < m.n_faces(); ++f) {
+    const int b = f - ni;
+    const int p = m.owner[f];
+    double value = bc.gradient_internal[b] * phi[p] + bc.gradient_boundary[b];
+    if (!grad.empty()) value += bc.gradient_internal[b] * dot(grad[p], boundary_skew(m, f));
+    flux[f] = gamma[f] * m.face_areas[f] * value;
+  }
+}
+
+void add_convection(const mesh::Mesh& m, std::span<const double> mass_flux,
+                    const BoundaryCoefficients& bc, const ConvectionScheme& scheme,
+                    std::span<const double> phi, std::span<const Vec3> grad, LinearSystem& sys) {
+  const int ni = m.n_internal_faces();
+  const bool correct = !scheme.is_upwind();
+  for (int f = 0; f < ni; ++f) {
+    const int p = m.owner[f];
+    const int n = m.neighbour[f];
+    const double flux = mass_flux[f];
+    // Upwind (Patankar Eq. 5.37): a_N = max(-F, 0) for the owner, max(F, 0) for the neighbour.
+    sys.diag[p] += std::max(flux, 0.0);
+    sys.upper[f] += std::min(flux, 0.0);
+    sys.diag[n] += std::max(-flux, 0.0);
+    sys.lower[f] -= std::max(flux, 0.0);
+    if (correct) {
+      const bool from_owner = flux >= 0.0;
+      const int u = from_owner ? p : n;
+      FaceStencil s;
+      s.phi_upwind = phi[u];
+      s.phi_downwind = phi[from_owner ? n : p];
+      s.weight_upwind = from_owner ? m.face_weights[f] : 1.0 - m.face_weights[f];
+      if (!grad.empty()) s.grad_upwind = grad[u];
+      s.to_face = m.face_centres[f] - m.cell_centres[u];
+      const double deferred = flux * (scheme.face_value(s) - s.phi_upwind);
+      sys.source[p] -= deferred;
+      sys.source[n] += deferred;
+    }
+  }
+  for (int f = ni; f < m.n_faces(); ++f) {
+    const int b = f - ni;
+    const int p = m.owner[f];
+    const double flux = mass_flux[f];
+    sys.diag[p] += flux * bc.value_internal[b];
+    sys.source[p] -= flux * bc.value_boundary[b];
+  }
+}
+
+void add_euler_ddt(const mesh::Mesh& m, std::span<const double> rho_alpha,
+                   std::span<const double> rho_alpha_old, std::span<const double> phi_old,
+                   double dt, LinearSystem& sys) {
+  for (int c = 0; c < m.n_cells(); ++c) {
+    const double v = m.cell_volumes[c] / dt;
+    sys.diag[c] += rho_alpha[c] * v;
+    sys.source[c] += rho_alpha_old[c] * v * phi_old[c];
+  }
+}
+
+void add_source(const mesh::Mesh& m, std::span<const double> explicit_part,
+                std::span<const double> implicit_coefficient, LinearSystem& sys) {
+  for (int c = 0; c < m.n_cells(); ++c) {
+    if (!explicit_part.empty()) sys.source[c] += m.cell_volumes[c] * explicit_part[c];
+    if (!implicit_coefficient.empty()) sys.diag[c] += m.cell_volumes[c] * implicit_coefficient[c];
+  }
+}
+
+void relax(double lambda, std::span<const double> phi_previous, LinearSystem& sys) {
+  if (lambda >= 1.0) return;
+  for (std::size_t c = 0; c < sys.diag.size(); ++c) {
+    const double a = sys.diag[c] / lambda;
+    sys.source[c] += (a - sys.diag[c]) * phi_previous[c];
+    sys.diag[c] = a;
+  }
+}
+
+}  // namespace ember::cfd

@@ -1,0 +1,38 @@
+// Cell and face fields on the face-addressed mesh. A field is a plain array indexed like the
+// mesh: cell fields by cell, face fields by face (internal faces first, then the patches), so
+// the assembly loops read them without indirection and the MPI halo can later append cells.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "core/vec.hpp"
+#include "mesh/mesh.hpp"
+
+namespace ember::cfd {
+
+using CellScalarField = std::vector<double>;  // n_cells
+using CellVectorField = std::vector<Vec3>;    // n_cells
+using FaceScalarField = std::vector<double>;  // n_faces; a flux is positive out of the owner
+
+// Linear interpolation to the faces, phi_f = w phi_P + (1 - w) phi_N (Ferziger & Peric Eq.
+// 4.18); boundary faces take the owner value (callers that know a boundary value overwrite it).
+[[nodiscard]] inline FaceScalarField interpolate(const mesh::Mesh& m,
+                                                 std::span<const double> cell) {
+  FaceScalarField face(m.n_faces());
+  for (int f = 0; f < m.n_internal_faces(); ++f) {
+    const double w = m.face_weights[f];
+    face[f] = w * cell[m.owner[f]] + (1.0 - w) * cell[m.neighbour[f]];
+  }
+  for (int f = m.n_internal_faces(); f < m.n_faces(); ++f) face[f] = cell[m.owner[f]];
+  return face;
+}
+
+// One Cartesian component of a vector field.
+[[nodiscard]] inline CellScalarField component(std::span<const Vec3> v, int k) {
+  CellScalarField c(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) c[i] = v[i][k];
+  return c;
+}
+
+}  // namespace ember::cfd

@@ -1,0 +1,49 @@
+// Linear solvers behind one small interface: Eigen's sparse Krylov solvers with a
+// preconditioner. Chosen by name from an explicit table (linear_solver.cpp):
+//   bicgstab_ilu       BiCGSTAB + incomplete LU with threshold (momentum, scalars; non-symmetric)
+//   bicgstab_diagonal  BiCGSTAB + Jacobi
+//   cg_ic              conjugate gradient + incomplete Cholesky (pressure; symmetric positive)
+//   cg_diagonal        conjugate gradient + Jacobi
+//   direct_ldlt        sparse Cholesky (LDL^T, AMD ordering; symmetric matrices: pressure)
+//   direct_lu          sparse LU (COLAMD ordering; any matrix)
+// Usage (YAML, when the case file grows a solver block):
+//   pressure_solver: {type: cg_ic, tolerance: 1.0e-8, max_iterations: 1000}
+// The tolerance is relative: |b - A x|_2 <= tolerance |b|_2 (Eigen's criterion; the direct
+// solvers check it too and report one iteration).
+// Limitations: no algebraic multigrid yet (the interface leaves room for one).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "cfd/linear_system.hpp"
+
+namespace ember::cfd {
+
+struct LinearSolverSettings {
+  std::string type = "bicgstab_ilu";
+  double tolerance = 1e-8;
+  int max_iterations = 1000;
+};
+
+struct SolveReport {
+  int iterations = 0;
+  double residual = 0.0;  // relative, |b - A x| / |b|
+};
+
+class LinearSolver {
+ public:
+  virtual ~LinearSolver() = default;
+  // Solves a x = b starting from x. RunError naming `what`, the iterations and the residual
+  // reached if it does not converge (or the preconditioner cannot be built).
+  virtual SolveReport solve(const SparseMatrix& a, const Vector& b, Vector& x,
+                            std::string_view what) = 0;
+};
+
+// InputError listing linear_solver_names() for an unknown type.
+[[nodiscard]] std::unique_ptr<LinearSolver> make_linear_solver(const LinearSolverSettings& s);
+[[nodiscard]] std::vector<std::string> linear_solver_names();
+
+}  // namespace ember::cfd

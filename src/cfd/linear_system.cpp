@@ -1,0 +1,98 @@
+#include "cfd/linear_system.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "core/error.hpp"
+
+namespace ember::cfd {
+
+void LinearSystem::clear() {
+  std::ranges::fill(diag, 0.0);
+  std::ranges::fill(upper, 0.0);
+  std::ranges::fill(lower, 0.0);
+  std::ranges::fill(source, 0.0);
+}
+
+void LinearSystem::multiply_off_diagonal(const mesh::Mesh& m, std::span<const double> x,
+                                         std::span<double> y) const {
+  std::ranges::fill(y, 0.0);
+  for (int f = 0; f < m.n_internal_faces(); ++f) {
+    const int p = m.owner[f];
+    const int n = m.neighbour[f];
+    y[p] += upper[f] * x[n];
+    y[n] += lower[f] * x[p];
+  }
+}
+
+void LinearSystem::multiply(const mesh::Mesh& m, std::span<const double> x,
+                            std::span<double> y) const {
+  multiply_off_diagonal(m, x, y);
+  for (int c = 0; c < m.n_cells(); ++c) y[c] += diag[c] * x[c];
+}
+
+double LinearSystem::normalised_residual(const mesh::Mesh& m, std::span<const double> x) const {
+  const int n = m.n_cells();
+  std::vector<double> ax(n), axbar(n);
+  multiply(m, x, ax);
+  const double xbar = std::accumulate(x.begin(), x.end(), 0.0) / n;
+  const std::vector<double> xb(n, xbar);
+  multiply(m, xb, axbar);
+  double residual = 0.0;
+  double norm = 0.0;
+  for (int c = 0; c < n; ++c) {
+    residual += std::abs(source[c] - ax[c]);
+    norm += std::abs(ax[c] - axbar[c]) + std::abs(source[c] - axbar[c]);
+  }
+  return residual / (norm + 1e-300);
+}
+
+SparsityPattern::SparsityPattern(const mesh::Mesh& m) {
+  // Build the pattern with each entry's value set to its slot code, then read the codes back to
+  // learn where every LDU coefficient lives in Eigen's compressed storage.
+  const int nc = m.n_cells();
+  const int ni = m.n_internal_faces();
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(nc + 2 * ni);
+  for (int c = 0; c < nc; ++c) triplets.emplace_back(c, c, c + 1.0);
+  for (int f = 0; f < ni; ++f) {
+    triplets.emplace_back(m.owner[f], m.neighbour[f], nc + f + 1.0);
+    triplets.emplace_back(m.neighbour[f], m.owner[f], nc + ni + f + 1.0);
+  }
+  pattern_.resize(nc, nc);
+  pattern_.setFromTriplets(triplets.begin(), triplets.end());
+  pattern_.makeCompressed();
+  if (pattern_.nonZeros() != nc + 2 * ni) {
+    throw Error("cfd: two internal faces join the same pair of cells in " + m.source);
+  }
+  diag_position_.assign(nc, -1);
+  upper_position_.assign(ni, -1);
+  lower_position_.assign(ni, -1);
+  double* values = pattern_.valuePtr();
+  for (int k = 0; k < pattern_.nonZeros(); ++k) {
+    const int code = static_cast<int>(std::lround(values[k])) - 1;
+    if (code < nc) {
+      diag_position_[code] = k;
+    } else if (code < nc + ni) {
+      upper_position_[code - nc] = k;
+    } else {
+      lower_position_[code - nc - ni] = k;
+    }
+    values[k] = 0.0;
+  }
+}
+
+void SparsityPattern::fill(const LinearSystem& system, SparseMatrix& a) const {
+  if (a.nonZeros() != pattern_.nonZeros() || !a.isCompressed()) a = pattern_;
+  double* values = a.valuePtr();
+  for (std::size_t c = 0; c < diag_position_.size(); ++c) {
+    values[diag_position_[c]] = system.diag[c];
+  }
+  for (std::size_t f = 0; f < upper_position_.size(); ++f) {
+    values[upper_position_[f]] = system.upper[f];
+    values[lower_position_[f]] = system.lower[f];
+  }
+}
+
+}  // namespace ember::cfd

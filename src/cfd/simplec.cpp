@@ -1,0 +1,383 @@
+#include "cfd/simplec.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "cfd/discretisation.hpp"
+#include "cfd/scalar_transport.hpp"
+#include "core/error.hpp"
+
+namespace ember::cfd {
+namespace {
+
+Vec3 interpolate_vector(const mesh::Mesh& m, std::span<const Vec3> v, int f) {
+  const double w = m.face_weights[f];
+  return v[m.owner[f]] * w + v[m.neighbour[f]] * (1.0 - w);
+}
+
+// Face value of a vector field v with the skewness correction taken from the gradient `grad` (of
+// v or of the smooth part of v): linear interpolation gives the
+// value where the line P-N meets the face, x_f' = w x_P + (1 - w) x_N, not at the face centre;
+// on skewed triangles that is a first-order error in the face flux, which the pressure equation
+// turns into first-order velocity errors. The correction (grad v)_f . (x_f - x_f') with the
+// interpolated gradient makes it exact for linear fields (Moukalled et al. Sec. 9.5; Ferziger &
+// Peric Sec. 9.7).
+Vec3 interpolate_corrected(const mesh::Mesh& m, std::span<const Vec3> v,
+                           const std::array<CellVectorField, 3>& grad, int dim, int f) {
+  const int p = m.owner[f];
+  const int n = m.neighbour[f];
+  const double w = m.face_weights[f];
+  const Vec3 offset = m.face_centres[f] - (m.cell_centres[p] * w + m.cell_centres[n] * (1.0 - w));
+  Vec3 value = v[p] * w + v[n] * (1.0 - w);
+  for (int k = 0; k < dim; ++k) {
+    value[k] += dot(grad[k][p] * w + grad[k][n] * (1.0 - w), offset);
+  }
+  return value;
+}
+
+}  // namespace
+
+FlowSolver::FlowSolver(const mesh::Mesh& m, FluidProperties fluid,
+                       const std::vector<FlowBoundarySpec>& boundaries, FlowSettings settings)
+    : mesh_(&m),
+      fluid_(fluid),
+      settings_(std::move(settings)),
+      scheme_(make_convection_scheme(settings_.convection)),
+      momentum_solver_(make_linear_solver(settings_.momentum_solver)),
+      pressure_solver_(make_linear_solver(settings_.pressure_solver)),
+      pattern_(m),
+      matrix_(pattern_.make_matrix()),
+      velocity_bc_{BoundaryCoefficients(m), BoundaryCoefficients(m), BoundaryCoefficients(m)},
+      pressure_bc_(m),
+      u_(m.n_cells()),
+      u_old_(m.n_cells()),
+      p_(m.n_cells(), 0.0),
+      alpha_(m.n_cells(), 1.0),
+      alpha_old_(m.n_cells(), 1.0),
+      alpha_last_step_(m.n_cells(), 1.0),
+      source_explicit_(m.n_cells()),
+      source_implicit_(m.n_cells(), 0.0),
+      flux_(m.n_faces(), 0.0),
+      flux_old_(m.n_faces(), 0.0) {
+  if (fluid_.density <= 0.0 || fluid_.viscosity < 0.0) {
+    throw InputError("cfd: density must be positive and viscosity not negative");
+  }
+  if (settings_.velocity_relaxation <= 0.0 || settings_.velocity_relaxation > 1.0 ||
+      settings_.pressure_relaxation <= 0.0 || settings_.pressure_relaxation > 1.0) {
+    throw InputError("cfd: relaxation factors must lie in (0, 1]");
+  }
+  const int ni = m.n_internal_faces();
+  std::vector<char> use_u(m.n_boundary_faces(), 0), use_p(m.n_boundary_faces(), 0);
+  for (const FlowBoundarySpec* s : specs_by_patch(m, boundaries)) {
+    boundaries_.push_back(make_flow_boundary(*s));
+    const auto& bc = *boundaries_.back();
+    pressure_fixed_somewhere_ = pressure_fixed_somewhere_ || bc.fixes_pressure();
+    const mesh::Patch& patch = m.patch(s->patch);
+    for (int f = patch.start; f < patch.end(); ++f) {
+      use_u[f - ni] = bc.fixes_velocity() ? 1 : 0;
+      use_p[f - ni] = bc.fixes_pressure() ? 1 : 0;
+    }
+  }
+  velocity_gradient_ = std::make_unique<LeastSquaresGradient>(m, std::move(use_u));
+  pressure_gradient_ = std::make_unique<LeastSquaresGradient>(m, std::move(use_p));
+  pressure_boundary();
+}
+
+void FlowSolver::velocity_boundary(int k) {
+  for (std::size_t p = 0; p < boundaries_.size(); ++p) {
+    boundaries_[p]->velocity_coefficients(*mesh_, mesh_->patches[p], u_, k, velocity_bc_[k]);
+  }
+}
+
+void FlowSolver::pressure_boundary() {
+  const mesh::Mesh& m = *mesh_;
+  for (std::size_t p = 0; p < boundaries_.size(); ++p) {
+    const mesh::Patch& patch = m.patches[p];
+    for (int f = patch.start; f < patch.end(); ++f) {
+      const int b = f - m.n_internal_faces();
+      if (boundaries_[p]->fixes_pressure()) {
+        pressure_bc_.set_fixed_value(b, boundary_delta(m, f), boundaries_[p]->pressure());
+      } else {
+        pressure_bc_.set_fixed_gradient(b, boundary_delta(m, f), 0.0);
+      }
+    }
+  }
+}
+
+std::vector<double> FlowSolver::boundary_pressure() const {
+  return pressure_bc_.face_values(*mesh_, p_);
+}
+
+Vec3 FlowSolver::boundary_velocity(int face) const {
+  const int b = face - mesh_->n_internal_faces();
+  const Vec3& up = u_[mesh_->owner[face]];
+  Vec3 ub{};
+  for (int k = 0; k < mesh_->dimension; ++k) {
+    ub[k] = velocity_bc_[k].value_internal[b] * up[k] + velocity_bc_[k].value_boundary[b];
+  }
+  return ub;
+}
+
+void FlowSolver::initialise_flux() {
+  const mesh::Mesh& m = *mesh_;
+  for (int k = 0; k < m.dimension; ++k) velocity_boundary(k);
+  const FaceScalarField alpha_f = interpolate(m, alpha_);
+  for (int f = 0; f < m.n_internal_faces(); ++f) {
+    flux_[f] =
+        fluid_.density * alpha_f[f] * dot(interpolate_vector(m, u_, f), m.face_area_vectors[f]);
+  }
+  for (int f = m.n_internal_faces(); f < m.n_faces(); ++f) {
+    flux_[f] = fluid_.density * alpha_f[f] * dot(boundary_velocity(f), m.face_area_vectors[f]);
+  }
+  flux_old_ = flux_;
+  alpha_old_ = alpha_;
+  alpha_last_step_ = alpha_;
+}
+
+FlowIterationReport FlowSolver::iterate(double time_step) {
+  const mesh::Mesh& m = *mesh_;
+  const int nc = m.n_cells();
+  const int ni = m.n_internal_faces();
+  const int dim = m.dimension;
+  const double rho = fluid_.density;
+  const double lambda = settings_.velocity_relaxation;
+  const bool transient = time_step > 0.0;
+  time_step_ = time_step;
+  FlowIterationReport report;
+
+  // Face void fraction and effective viscosity alpha mu_eff (Eq. 19).
+  const FaceScalarField alpha_f = interpolate(m, alpha_);
+  const FaceScalarField alpha_old_f = interpolate(m, alpha_old_);
+  FaceScalarField gamma(m.n_faces());
+  for (int f = 0; f < m.n_faces(); ++f) gamma[f] = alpha_f[f] * fluid_.viscosity;
+  CellScalarField rho_alpha(nc), rho_alpha_old(nc);
+  for (int c = 0; c < nc; ++c) {
+    rho_alpha[c] = rho * alpha_[c];
+    rho_alpha_old[c] = rho * alpha_old_[c];
+  }
+
+  // Gradients of the old iterate.
+  std::array<CellScalarField, 3> uk;
+  std::array<CellVectorField, 3> grad_u;
+  for (int k = 0; k < dim; ++k) {
+    velocity_boundary(k);
+    uk[k] = component(u_, k);
+    grad_u[k] = velocity_gradient_->compute(uk[k], velocity_bc_[k].face_values(m, uk[k]));
+  }
+  const CellVectorField grad_p_old =
+      pressure_gradient_->compute(p_, pressure_bc_.face_values(m, p_));
+  const CellVectorField u_prev = u_;
+  const FaceScalarField flux_prev = flux_;
+
+  // 1. Momentum predictor, component by component.
+  LinearSystem system(m);
+  std::array<std::vector<double>, 3> diag, h;
+  std::vector<double> upper, lower;
+  std::vector<double> off(nc);
+  for (int k = 0; k < dim; ++k) {
+    system.clear();
+    add_convection(m, flux_, velocity_bc_[k], *scheme_, uk[k], grad_u[k], system);
+    add_diffusion(m, gamma, velocity_bc_[k], grad_u[k], system);
+    if (transient) {
+      const CellScalarField u_old_k = component(u_old_, k);
+      add_euler_ddt(m, rho_alpha, rho_alpha_old, u_old_k, time_step, system);
+    }
+    const CellScalarField s_k = component(source_explicit_, k);
+    add_source(m, s_k, source_implicit_, system);
+    // div(alpha mu (grad u)^T), explicit: sum_f gamma_f (grad u)^T_f . S_f, component k is
+    // sum_j (d u_j / d x_k)_f S_j.
+    for (int f = 0; f < m.n_faces(); ++f) {
+      const Vec3& s = m.face_area_vectors[f];
+      double t = 0.0;
+      for (int j = 0; j < dim; ++j) {
+        const Vec3 g = f < ni ? grad_u[j][m.owner[f]] * m.face_weights[f] +
+                                    grad_u[j][m.neighbour[f]] * (1.0 - m.face_weights[f])
+                              : grad_u[j][m.owner[f]];
+        t += g[k] * s[j];
+      }
+      t *= gamma[f];
+      system.source[m.owner[f]] += t;
+      if (f < ni) system.source[m.neighbour[f]] -= t;
+    }
+    relax(lambda, uk[k], system);
+    diag[k] = system.diag;
+    h[k] = system.source;  // without the pressure gradient
+    for (int c = 0; c < nc; ++c) system.source[c] -= m.cell_volumes[c] * grad_p_old[c][k];
+    report.momentum_residual =
+        std::max(report.momentum_residual, system.normalised_residual(m, uk[k]));
+    pattern_.fill(system, matrix_);
+    Vector x = Eigen::Map<const Vector>(uk[k].data(), nc);
+    const Vector b = Eigen::Map<const Vector>(system.source.data(), nc);
+    report.momentum_iterations += momentum_solver_->solve(matrix_, b, x, "momentum").iterations;
+    Eigen::Map<Vector>(uk[k].data(), nc) = x;
+    // H(u*) = b - sum_N a_N u*_N.
+    system.multiply_off_diagonal(m, uk[k], off);
+    for (int c = 0; c < nc; ++c) h[k][c] -= off[c];
+    if (k == 0) {
+      upper = system.upper;
+      lower = system.lower;
+    }
+  }
+
+  // 2. HbyA with one diagonal for all components (the component differences of the boundary
+  // coefficients move into H), rAU = V / a_P and the SIMPLEC rAtU = V / (a_P - sum |a_N|).
+  std::vector<double> a(nc, 0.0), sum_off(nc, 0.0), r_au(nc), r_atu(nc);
+  for (int k = 0; k < dim; ++k) {
+    for (int c = 0; c < nc; ++c) a[c] += diag[k][c] / dim;
+  }
+  for (int f = 0; f < ni; ++f) {
+    sum_off[m.owner[f]] += upper[f];
+    sum_off[m.neighbour[f]] += lower[f];
+  }
+  CellVectorField hbya(nc);
+  for (int c = 0; c < nc; ++c) {
+    r_au[c] = m.cell_volumes[c] / a[c];
+    const double a_t = a[c] + sum_off[c];  // a_P - sum |a_N| (the a_N are negative)
+    r_atu[c] = a_t > 1e-12 * a[c] ? m.cell_volumes[c] / a_t : r_au[c];
+    for (int k = 0; k < dim; ++k) {
+      hbya[c][k] = (h[k][c] - (diag[k][c] - a[c]) * uk[k][c]) / a[c] -
+                   (r_au[c] - r_atu[c]) * grad_p_old[c][k];
+    }
+  }
+
+  // 3. Rhie-Chow face fluxes of HbyA, interpolated with the skewness correction of the
+  // velocity: the gradient of u, not of HbyA, so that the rAtU grad p part of HbyA cancels the
+  // pressure term of the flux exactly as in the plain Rhie-Chow form (a uniform flow with a
+  // linear pressure stays exact on any mesh).
+  FaceScalarField phi_hbya(m.n_faces());
+  std::vector<double> ddt_coefficient;
+  if (transient) {
+    ddt_coefficient.resize(nc);
+    for (int c = 0; c < nc; ++c) {
+      ddt_coefficient[c] = rho_alpha_old[c] * m.cell_volumes[c] / (time_step * a[c]);
+    }
+  }
+  for (int f = 0; f < ni; ++f) {
+    const Vec3& s = m.face_area_vectors[f];
+    const double ra = rho * alpha_f[f];
+    double value = ra * dot(interpolate_corrected(m, hbya, grad_u, dim, f), s);
+    // Majumdar (1988): the converged flux must not depend on the relaxation factor.
+    value += (1.0 - lambda) *
+             (flux_prev[f] - ra * dot(interpolate_corrected(m, u_prev, grad_u, dim, f), s));
+    if (transient) {
+      const double w = m.face_weights[f];
+      const double c_f =
+          w * ddt_coefficient[m.owner[f]] + (1.0 - w) * ddt_coefficient[m.neighbour[f]];
+      const double u_old_n = flux_old_[f] / (rho * alpha_old_f[f]);
+      value += ra * c_f * (u_old_n - dot(interpolate_vector(m, u_old_, f), s));
+    }
+    phi_hbya[f] = value;
+  }
+  for (std::size_t p = 0; p < boundaries_.size(); ++p) {
+    const mesh::Patch& patch = m.patches[p];
+    const bool fixed_p = boundaries_[p]->fixes_pressure();
+    for (int f = patch.start; f < patch.end(); ++f) {
+      const Vec3& s = m.face_area_vectors[f];
+      const Vec3 v = fixed_p ? hbya[m.owner[f]] : boundary_velocity(f);
+      phi_hbya[f] = rho * alpha_f[f] * dot(v, s);
+    }
+  }
+
+  // 4. Pressure equation. Laplacian coefficient alpha_f rho rAtU_f.
+  FaceScalarField gamma_p = interpolate(m, r_atu);
+  for (int f = 0; f < m.n_faces(); ++f) gamma_p[f] *= rho * alpha_f[f];
+  std::vector<double> divergence(nc, 0.0);
+  for (int f = 0; f < m.n_faces(); ++f) {
+    divergence[m.owner[f]] += phi_hbya[f];
+    if (f < ni) divergence[m.neighbour[f]] -= phi_hbya[f];
+  }
+  if (transient) {
+    for (int c = 0; c < nc; ++c) {
+      divergence[c] += m.cell_volumes[c] * (rho_alpha[c] - rho_alpha_old[c]) / time_step;
+    }
+  }
+  const CellScalarField p_prev = p_;
+  CellVectorField grad_p;
+  for (int corrector = 0; corrector <= settings_.non_orthogonal_correctors; ++corrector) {
+    grad_p = pressure_gradient_->compute(p_, pressure_bc_.face_values(m, p_));
+    system.clear();
+    add_diffusion(m, gamma_p, pressure_bc_, grad_p, system);
+    for (int c = 0; c < nc; ++c) system.source[c] -= divergence[c];
+    if (!pressure_fixed_somewhere_) {
+      // Fix the level in cell 0 (OpenFOAM's setReference); harmless to continuity because the
+      // system is consistent: the column sums of the Neumann Laplacian and the net boundary
+      // flux vanish, so the solution keeps p_0 = 0 exactly.
+      system.diag[0] *= 2.0;  // source += diag * p_ref with p_ref = 0
+    }
+    if (corrector == 0) report.pressure_residual = system.normalised_residual(m, p_);
+    pattern_.fill(system, matrix_);
+    Vector x = Eigen::Map<const Vector>(p_.data(), nc);
+    const Vector b = Eigen::Map<const Vector>(system.source.data(), nc);
+    report.pressure_iterations += pressure_solver_->solve(matrix_, b, x, "pressure").iterations;
+    Eigen::Map<Vector>(p_.data(), nc) = x;
+  }
+  // Mass fluxes from the pressure matrix's own face coefficients (with the gradient used in the
+  // last assembly), so that the cell balances are the pressure equation's residual.
+  FaceScalarField pressure_flux(m.n_faces());
+  diffusive_flux(m, gamma_p, pressure_bc_, p_, grad_p, pressure_flux);
+  for (int f = 0; f < m.n_faces(); ++f) flux_[f] = phi_hbya[f] - pressure_flux[f];
+
+  if (settings_.pressure_relaxation < 1.0) {
+    for (int c = 0; c < nc; ++c) {
+      p_[c] = p_prev[c] + settings_.pressure_relaxation * (p_[c] - p_prev[c]);
+    }
+  }
+
+  // 5. Velocity correction.
+  const CellVectorField grad_p_new =
+      pressure_gradient_->compute(p_, pressure_bc_.face_values(m, p_));
+  for (int c = 0; c < nc; ++c) {
+    for (int k = 0; k < dim; ++k) u_[c][k] = hbya[c][k] - r_atu[c] * grad_p_new[c][k];
+  }
+  report.continuity_error = continuity_error();
+  report_ = report;
+  return report;
+}
+
+double FlowSolver::continuity_error() const {
+  const mesh::Mesh& m = *mesh_;
+  std::vector<double> balance(m.n_cells(), 0.0);
+  double total = 0.0;
+  for (int f = 0; f < m.n_faces(); ++f) {
+    balance[m.owner[f]] += flux_[f];
+    if (f < m.n_internal_faces()) balance[m.neighbour[f]] -= flux_[f];
+    total += std::abs(flux_[f]);
+  }
+  if (time_step_ > 0.0) {
+    for (int c = 0; c < m.n_cells(); ++c) {
+      const double accumulation =
+          m.cell_volumes[c] * fluid_.density * (alpha_[c] - alpha_old_[c]) / time_step_;
+      balance[c] += accumulation;
+      total += std::abs(accumulation);
+    }
+  }
+  double imbalance = 0.0;
+  for (double b : balance) imbalance += std::abs(b);
+  return imbalance / (total + 1e-300);
+}
+
+int FlowSolver::solve_steady(double tolerance, int max_iterations) {
+  for (int i = 0; i < max_iterations; ++i) {
+    const FlowIterationReport r = iterate(0.0);
+    if (!std::isfinite(r.momentum_residual)) {
+      throw RunError(fmt::format("cfd: steady flow diverged at iteration {}", i + 1));
+    }
+    if (i > 0 && r.momentum_residual < tolerance) return i + 1;
+  }
+  throw RunError(
+      fmt::format("cfd: steady flow not converged in {} iterations (momentum "
+                  "residual {:.3e}, tolerance {:.1e})",
+                  max_iterations, report_.momentum_residual, tolerance));
+}
+
+void FlowSolver::advance(double time_step, int outer) {
+  u_old_ = u_;
+  flux_old_ = flux_;
+  alpha_old_ = alpha_last_step_;
+  for (int i = 0; i < outer; ++i) iterate(time_step);
+  alpha_last_step_ = alpha_;
+}
+
+}  // namespace ember::cfd
