@@ -89,6 +89,31 @@ std::size_t bottom_wall(const dem::WallSet& w) {
   return best;
 }
 
+// The walls with `floor` oscillating vertically (amplitude a, frequency f). Where the floor
+// meets another wall, that wall gets a static skirt reaching 2a below the corner, so that the
+// gap the floor opens when it moves down is closed (as LAMMPS's infinite wall planes are).
+dem::WallSet vibrating_floor(const dem::WallSet& walls, std::size_t floor, double a, double f) {
+  dem::WallSet w = walls;
+  w.walls[floor].oscillation_amplitude = {{0, a}};
+  w.walls[floor].oscillation_frequency = f;
+  std::vector<std::array<std::uint32_t, 2>> skirts;
+  const auto corners_end = static_cast<std::uint32_t>(w.vertices.size());
+  for (std::uint32_t v = 0; v < corners_end; ++v) {
+    bool on_floor = false, on_other = false;
+    for (std::uint32_t k = w.vertex_segment_offsets[v]; k < w.vertex_segment_offsets[v + 1]; ++k) {
+      (w.segment_wall[w.vertex_segments[k]] == floor ? on_floor : on_other) = true;
+    }
+    if (!(on_floor && on_other)) continue;
+    w.vertices.push_back(w.vertices[v] + Vec2{{0, -2 * a}});
+    skirts.push_back({v, static_cast<std::uint32_t>(w.vertices.size() - 1)});
+  }
+  dem::WallProperties skirt;
+  skirt.name = "skirt";
+  if (!skirts.empty()) w.add_wall(skirt, skirts);
+  w.finalize();
+  return w;
+}
+
 int bench_scaling(const BenchDemOptions& o) {
   std::cout << "DEM cost per particle-step against bed size (2D box, d = 1 mm, area fraction "
                "0.5, random velocities 0.1 m/s, no gravity)\n";
@@ -167,9 +192,7 @@ int bench_dem(const BenchDemOptions& o) {
   }
 
   // The agitated bed: bottom wall vibrating 2 mm at 50 Hz, run 0.2 s so the bed is dilute.
-  dem::WallSet agitated_walls = setup.walls;
-  agitated_walls.walls[bottom].oscillation_amplitude = {{0, 0.002}};
-  agitated_walls.walls[bottom].oscillation_frequency = 50;
+  const dem::WallSet agitated_walls = vibrating_floor(setup.walls, bottom, 0.002, 50.0);
   InitialState agitated_bed;
   const auto wants = [&](const std::string& state) {
     return std::find(o.states.begin(), o.states.end(), state) != o.states.end();
