@@ -89,10 +89,12 @@ DemSolver::DemSolver(const DemSettings& settings, ContactModel law, WallSet wall
                     settings_.cell_size, 2 * r_max + settings_.skin));
   }
 
-  // Grid over the walls (and the particles, for wall-less tests), with one cell of margin.
+  // Grid over the walls, with one cell of margin; over the particles only where there are no
+  // walls (tests). It must not depend on where the particles are when a run resumes, or the
+  // cells, the sort and the sums would differ from the run that saved.
   Vec2 lo, hi;
   walls_.bounds(lo, hi);
-  for (std::size_t i = 0; i < p_.size(); ++i) {
+  for (std::size_t i = 0; walls_.vertices.empty() && i < p_.size(); ++i) {
     for (int k = 0; k < 2; ++k) {
       lo[k] = std::min(lo[k], p_.x[k][i] - p_.radius[i]);
       hi[k] = std::max(hi[k], p_.x[k][i] + p_.radius[i]);
@@ -159,8 +161,12 @@ DemSolver::DemSolver(const DemSettings& settings, ContactModel law, WallSet wall
   feature_heat_rate_.assign(walls_.feature_count(), 0.0);
   update_walls(time_);
   if (resume != nullptr) {
+    // The loads are the saved ones; the lists are built at the first step, after its drift,
+    // where the saved run built them too (it was asked to by particles_changed() when it saved):
+    // the two runs then go on bit for bit.
     restore_histories(*resume);
-    rebuild();  // applies them to the pairs it finds; the particles' loads are kept
+    rebuild_needed_ = true;
+    for (int k = 0; k < 2; ++k) x_ref_[k] = p_.x[k];
   } else {
     rebuild();
     compute_loads();
@@ -305,7 +311,12 @@ void DemSolver::collect_histories(std::vector<PairRecord>& pairs,
 
 DemSolver::ContactHistories DemSolver::contact_histories() const {
   std::vector<PairRecord> pairs, walls;
-  collect_histories(pairs, walls);
+  if (histories_pending_) {
+    pairs = old_pairs_;  // restored, not yet applied to a list
+    walls = old_walls_;
+  } else {
+    collect_histories(pairs, walls);
+  }
   ContactHistories h;
   for (const auto& r : pairs) {
     h.pair_first.push_back(r.a);

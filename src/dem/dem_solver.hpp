@@ -65,6 +65,9 @@ class DemSolver {
   // Writable access (external loads, held particles in tests). Moving or resizing particles
   // through it needs a call to particles_changed() before the next step.
   [[nodiscard]] ParticleStore2& particles() { return p_; }
+  // The neighbour lists are rebuilt at the next step (after its drift). A run that saves its
+  // state calls it, so that a run resumed from that state builds the same lists at the same
+  // moment and stays bit-identical.
   void particles_changed();
   [[nodiscard]] const WallSet& walls() const { return walls_; }
   [[nodiscard]] const DemSettings& settings() const { return settings_; }

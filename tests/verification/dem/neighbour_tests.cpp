@@ -106,8 +106,8 @@ namespace ember::dem {
 namespace {
 
 // Contact histories saved from a running bed and given to a new solver on the same particles
-// (with their loads) come back unchanged, and the bed carries on as the uninterrupted run does
-// (to round-off: the re-sort changes the order of each particle's sums).
+// (with their loads) come back unchanged, and the resumed bed goes on bit for bit as the
+// uninterrupted one.
 TEST(NeighbourSearch, ContactHistoriesSurviveARestart) {
   DemSolver s = falling_bed(800);
   s.advance(20000);  // 0.1 s: the particles have fallen into a bed
@@ -124,14 +124,15 @@ TEST(NeighbourSearch, ContactHistoriesSurviveARestart) {
   EXPECT_EQ(back.pair_roll, saved.pair_roll);
   EXPECT_EQ(back.wall_ty, saved.wall_ty);
   EXPECT_EQ(back.wall_roll, saved.wall_roll);
-  s.advance(200);
-  t.advance(200);
-  EXPECT_NEAR(t.kinetic_energy(), s.kinetic_energy(), 1e-6 * s.kinetic_energy());
-  // Same particle (by id) in both.
-  std::size_t i = 0, j = 0;
-  while (t.particles().id[i] != 0) ++i;
-  while (s.particles().id[j] != 0) ++j;
-  EXPECT_NEAR(t.particles().x[1][i], s.particles().x[1][j], 1e-12);
+  // The saving run rebuilds its lists at the next step, as the resumed one does: bit for bit.
+  s.particles_changed();
+  s.advance(3000);
+  t.advance(3000);
+  EXPECT_EQ(t.particles().id, s.particles().id);
+  EXPECT_EQ(t.particles().x[0], s.particles().x[0]);
+  EXPECT_EQ(t.particles().x[1], s.particles().x[1]);
+  EXPECT_EQ(t.particles().omega, s.particles().omega);
+  EXPECT_EQ(t.particles().temperature, s.particles().temperature);
 }
 
 }  // namespace
