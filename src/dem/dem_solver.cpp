@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -33,6 +34,10 @@ double deterministic_sum(std::size_t n, F&& term) {
   for (double s : partial) total += s;
   return total;
 }
+
+// Wall candidates per particle that take part in the history hand-over between faces (a
+// particle near a corner of the bed has a handful; more are still computed, without hand-over).
+constexpr std::uint32_t kMaxWallCandidates = 32;
 
 // Cell rows per band of the pair loop: any fixed number works (the results depend on it, not
 // on the thread count); a few rows keep many bands for the threads to share.
@@ -573,23 +578,64 @@ void DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step) 
     double heat = load[i].heat;
     const Vec2 xi{{a.x, a.y}};
     const double ri = a.radius;
-    for (std::uint32_t k = wall_offsets_[i]; k < wall_offsets_[i + 1]; ++k) {
+    const std::uint32_t w0 = wall_offsets_[i];
+    const std::uint32_t w1 = wall_offsets_[i + 1];
+    // Which wall features the particle touches now, with the contact vector.
+    std::array<Vec2, kMaxWallCandidates> contact_vector;
+    std::uint32_t touching_mask = 0;
+    for (std::uint32_t k = w0; k < w1 && k - w0 < kMaxWallCandidates; ++k) {
+      const std::uint32_t feature = wall_feature_[k];
+      Vec2 c;
+      if (!walls_.closest_point(feature, xi, wall_shift_[walls_.feature_wall(feature)], c)) {
+        continue;
+      }
+      const Vec2 d = c - xi;
+      const double d2 = dot(d, d);
+      if (d2 < ri * ri && d2 > 0) {
+        touching_mask |= 1U << (k - w0);
+        contact_vector[k - w0] = d;
+      }
+    }
+    // A particle passing from one face of a wall to the next (over a polygon's vertex) keeps its
+    // tangential spring and rolling angle: a contact that starts on a feature takes the history
+    // of a contact with the same wall that ends in this step.
+    for (std::uint32_t k = w0; k < w1 && k - w0 < kMaxWallCandidates; ++k) {
+      const bool starts = (touching_mask >> (k - w0) & 1U) && wall_tx_[k] == 0 &&
+                          wall_ty_[k] == 0 && wall_roll_[k] == 0;
+      if (!starts) continue;
+      const std::uint32_t wall = walls_.feature_wall(wall_feature_[k]);
+      for (std::uint32_t e = w0; e < w1 && e - w0 < kMaxWallCandidates; ++e) {
+        const bool ends = !(touching_mask >> (e - w0) & 1U) &&
+                          (wall_tx_[e] != 0 || wall_ty_[e] != 0 || wall_roll_[e] != 0);
+        if (!ends || walls_.feature_wall(wall_feature_[e]) != wall) continue;
+        wall_tx_[k] = wall_tx_[e];
+        wall_ty_[k] = wall_ty_[e];
+        wall_roll_[k] = wall_roll_[e];
+        wall_tx_[e] = wall_ty_[e] = wall_roll_[e] = 0;
+        break;
+      }
+    }
+    for (std::uint32_t k = w0; k < w1; ++k) {
       const std::uint32_t feature = wall_feature_[k];
       const std::uint32_t wall = walls_.feature_wall(feature);
-      Vec2 c;
-      bool touching = walls_.closest_point(feature, xi, wall_shift_[wall], c);
       Vec2 d{};
-      double d2 = 0;
-      if (touching) {
-        d = c - xi;
-        d2 = dot(d, d);
-        touching = d2 < ri * ri && d2 > 0;
+      bool touching = false;
+      if (k - w0 < kMaxWallCandidates) {
+        touching = touching_mask >> (k - w0) & 1U;
+        d = contact_vector[k - w0];
+      } else {  // beyond the small table: no history hand-over, same contact test
+        Vec2 c;
+        if (walls_.closest_point(feature, xi, wall_shift_[wall], c)) {
+          d = c - xi;
+          touching = dot(d, d) < ri * ri && dot(d, d) > 0;
+        }
       }
       if (!touching) {
         wall_tx_[k] = wall_ty_[k] = wall_roll_[k] = wall_heat_[k] = 0;
         continue;
       }
       ++pw_contacts;
+      const double d2 = dot(d, d);
       const double dist = std::sqrt(d2);
       const Vec2 nrm = (1.0 / dist) * d;
       ContactInput in;

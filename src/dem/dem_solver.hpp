@@ -61,6 +61,8 @@ class DemSolver {
 
   [[nodiscard]] double time() const { return time_; }
   [[nodiscard]] std::int64_t step_count() const { return step_count_; }
+  // A resumed run carries on the saved run's step count (checkpoint names, logs, summary).
+  void set_step_count(std::int64_t steps) { step_count_ = steps; }
   [[nodiscard]] const ParticleStore2& particles() const { return p_; }
   // Writable access (external loads, held particles in tests). Moving or resizing particles
   // through it needs a call to particles_changed() before the next step.

@@ -141,21 +141,12 @@ TEST(ContactLaw, RollingFrictionStopsSphereInPredictedTime) {
   EXPECT_NEAR(t_stop, t_expected, 0.02 * t_expected);
 }
 
-// A tube drawn as a polygon of 84 faces acts as a smooth cylinder. A frictionless particle
-// released at rest at 5 degrees from the top slides down the outside of a smooth cylinder, leaves
-// it where gravity can no longer hold it on the circle, cos(theta_s) = 2/3 cos(theta_0)
-// (energy, and the centripetal condition g cos(theta) = v^2 / R_c with R_c = R + r; without
-// friction it does not spin), then flies on a parabola. The particle on the polygon must lose
-// no energy to the vertices, and get one radius away from the tube at the angle where the
-// smooth-cylinder particle does (over each vertex it hops by a few percent of its radius: the
-// faceting of the polygon).
-TEST(ContactLaw, PolygonalTubeActsAsSmoothCylinder) {
-  const double big_r = 0.02, g = 9.81, theta0 = 5.0 * std::numbers::pi / 180;
-  const int faces = 84;
+// An 84-face polygon of radius 20 mm centred at the origin: the paper's tube as the mesh draws it.
+WallSet polygon_tube(double radius, int faces) {
   WallSet tube;
   for (int k = 0; k < faces; ++k) {
     const double phi = 2 * std::numbers::pi * k / faces;
-    tube.vertices.push_back({{big_r * std::cos(phi), big_r * std::sin(phi)}});
+    tube.vertices.push_back({{radius * std::cos(phi), radius * std::sin(phi)}});
   }
   std::vector<std::array<std::uint32_t, 2>> segs;
   for (int k = 0; k < faces; ++k) {
@@ -165,34 +156,76 @@ TEST(ContactLaw, PolygonalTubeActsAsSmoothCylinder) {
   props.name = "tube";
   tube.add_wall(props, segs);
   tube.finalize();
-  const double rc = big_r + kRadius;
+  return tube;
+}
 
-  // The smooth cylinder: separation angle, then the parabola up to distance rc + r.
-  const double theta_s = std::acos(2.0 / 3.0 * std::cos(theta0));
-  const double v_s = std::sqrt(2 * g * rc * (std::cos(theta0) - std::cos(theta_s)));
+// A particle released at rest at theta_0 from the top of a smooth cylinder moves on the circle
+// of radius R_c = R + r with v^2 = c g R_c (cos theta_0 - cos theta) (c = 2 sliding without
+// friction; c = 10/7 rolling without slip, I = 2/5 m r^2), leaves it where gravity can no longer
+// hold it on the circle, g cos theta = v^2 / R_c, i.e. cos theta_s = c/(c+1) cos theta_0, then
+// flies on a parabola. Returns the angle from the top at which it is one radius r away.
+double angle_one_radius_away(double rc, double r, double theta0, double c, double g) {
+  const double theta_s = std::acos(c / (c + 1) * std::cos(theta0));
+  const double v_s = std::sqrt(c * g * rc * (std::cos(theta0) - std::cos(theta_s)));
   Vec2 x{{rc * std::sin(theta_s), rc * std::cos(theta_s)}};
   Vec2 v{{v_s * std::cos(theta_s), -v_s * std::sin(theta_s)}};
-  while (norm(x) < rc + kRadius) {
+  while (norm(x) < rc + r) {
     x += 1e-7 * v;
     v[1] -= 1e-7 * g;
   }
-  const double theta_away = std::atan2(x[0], x[1]);
+  return std::atan2(x[0], x[1]);
+}
 
+struct OffTheTube {
+  double angle;        // from the top, when one radius away from the tube
+  double energy_loss;  // relative, by then
+};
+
+OffTheTube run_off_the_tube(double friction) {
+  const double big_r = 0.02, g = 9.81, theta0 = 5.0 * std::numbers::pi / 180;
+  const double rc = big_r + kRadius;
   const double m = sphere_mass(kRadius, test::kDensity);
   const double rest = rc - m * g * std::cos(theta0) / 1e4;  // resting overlap m g cos / k_n
   const Vec2 start{{rest * std::sin(theta0), rest * std::cos(theta0)}};
-  DemSolver s(settings(1e-6, {{0, -g}}), LinearSpringDashpot(contact(0.5, 0.0)), std::move(tube),
-              one_particle(start, {{0, 0}}));
-  auto energy = [&] {  // per unit mass
+  DemSolver s(settings(1e-6, {{0, -g}}), LinearSpringDashpot(contact(0.5, friction)),
+              polygon_tube(big_r, 84), one_particle(start, {{0, 0}}));
+  auto energy = [&] {
     const auto& p = s.particles();
-    return 0.5 * (p.v[0][0] * p.v[0][0] + p.v[1][0] * p.v[1][0]) + g * p.x[1][0];
+    return 0.5 * p.mass[0] * (p.v[0][0] * p.v[0][0] + p.v[1][0] * p.v[1][0]) +
+           0.5 * p.inertia[0] * p.omega[0] * p.omega[0] + p.mass[0] * g * p.x[1][0];
   };
   const double e0 = energy();
   while (s.time() < 0.5 && norm(s.particles().position(0)) < rc + kRadius) s.step();
   const Vec2 away = s.particles().position(0);
-  EXPECT_NEAR(std::atan2(away[0], away[1]), theta_away, 1.5 * std::numbers::pi / 180)
-      << "smooth cylinder: " << theta_away * 180 / std::numbers::pi << " deg";
-  EXPECT_NEAR(energy(), e0, 0.005 * e0);
+  return {std::atan2(away[0], away[1]), (e0 - energy()) / std::abs(e0)};
+}
+
+// The 84-face tube acts as a smooth cylinder for a frictionless particle sliding off it: it
+// gets one radius away where the smooth-cylinder particle does (within 1.5 degrees; over each
+// vertex it hops by a few percent of its radius, the faceting of the polygon) and loses no
+// energy to the vertices.
+TEST(ContactLaw, PolygonalTubeActsAsSmoothCylinder) {
+  const double expected =
+      angle_one_radius_away(0.02 + kRadius, kRadius, 5.0 * std::numbers::pi / 180, 2.0, 9.81);
+  const OffTheTube run = run_off_the_tube(0.0);
+  EXPECT_NEAR(run.angle, expected, 1.5 * std::numbers::pi / 180)
+      << "smooth cylinder: " << expected * 180 / std::numbers::pi << " deg, polygon "
+      << run.angle * 180 / std::numbers::pi;
+  EXPECT_LT(std::abs(run.energy_loss), 0.005);
+}
+
+// With friction high enough to roll without slip, the particle keeps its tangential spring from
+// face to face (the history hand-over between wall features) and rolls off where a rolling
+// sphere leaves a smooth cylinder, cos theta_s = 10/17 cos theta_0. Measured: 72.9 degrees
+// against 75.9 for the smooth cylinder (70.1 without the hand-over); the rest is the faceting.
+TEST(ContactLaw, RollingOffPolygonalTubeKeepsItsSpring) {
+  const double expected = angle_one_radius_away(0.02 + kRadius, kRadius,
+                                                5.0 * std::numbers::pi / 180, 10.0 / 7.0, 9.81);
+  const OffTheTube run = run_off_the_tube(10.0);
+  EXPECT_NEAR(run.angle, expected, 3.5 * std::numbers::pi / 180)
+      << "smooth cylinder: " << expected * 180 / std::numbers::pi << " deg, polygon "
+      << run.angle * 180 / std::numbers::pi;
+  EXPECT_LT(run.energy_loss, 0.01);
 }
 
 // Eq. 36: a tenth of T_s = 2 pi sqrt(m/k_n).
