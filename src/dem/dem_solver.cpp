@@ -70,6 +70,28 @@ void fill_lists(std::size_t n, const Visit& visit, std::vector<std::uint32_t>& o
   }
 }
 
+// History records <-> the column arrays of DemSolver::ContactHistories.
+template <typename Record>
+void to_columns(const std::vector<Record>& records, std::vector<std::int64_t>& a,
+                std::vector<std::int64_t>& b, std::vector<double>& tx, std::vector<double>& ty,
+                std::vector<double>& roll) {
+  for (const Record& r : records) {
+    a.push_back(r.a);
+    b.push_back(r.b);
+    tx.push_back(r.tx);
+    ty.push_back(r.ty);
+    roll.push_back(r.roll);
+  }
+}
+
+template <typename Record>
+void from_columns(const std::vector<std::int64_t>& a, const std::vector<std::int64_t>& b,
+                  const std::vector<double>& tx, const std::vector<double>& ty,
+                  const std::vector<double>& roll, std::vector<Record>& records) {
+  records.clear();
+  for (std::size_t k = 0; k < a.size(); ++k) records.push_back({a[k], b[k], tx[k], ty[k], roll[k]});
+}
+
 }  // namespace
 
 double largest_stable_time_step(double lightest_mass, double normal_stiffness) {
@@ -323,34 +345,14 @@ DemSolver::ContactHistories DemSolver::contact_histories() const {
     collect_histories(pairs, walls);
   }
   ContactHistories h;
-  for (const auto& r : pairs) {
-    h.pair_first.push_back(r.a);
-    h.pair_second.push_back(r.b);
-    h.pair_tx.push_back(r.tx);
-    h.pair_ty.push_back(r.ty);
-    h.pair_roll.push_back(r.roll);
-  }
-  for (const auto& r : walls) {
-    h.wall_particle.push_back(r.a);
-    h.wall_feature.push_back(r.b);
-    h.wall_tx.push_back(r.tx);
-    h.wall_ty.push_back(r.ty);
-    h.wall_roll.push_back(r.roll);
-  }
+  to_columns(pairs, h.pair_first, h.pair_second, h.pair_tx, h.pair_ty, h.pair_roll);
+  to_columns(walls, h.wall_particle, h.wall_feature, h.wall_tx, h.wall_ty, h.wall_roll);
   return h;
 }
 
 void DemSolver::restore_histories(const ContactHistories& h) {
-  old_pairs_.clear();
-  old_walls_.clear();
-  for (std::size_t k = 0; k < h.pair_first.size(); ++k) {
-    old_pairs_.push_back(
-        {h.pair_first[k], h.pair_second[k], h.pair_tx[k], h.pair_ty[k], h.pair_roll[k]});
-  }
-  for (std::size_t k = 0; k < h.wall_particle.size(); ++k) {
-    old_walls_.push_back(
-        {h.wall_particle[k], h.wall_feature[k], h.wall_tx[k], h.wall_ty[k], h.wall_roll[k]});
-  }
+  from_columns(h.pair_first, h.pair_second, h.pair_tx, h.pair_ty, h.pair_roll, old_pairs_);
+  from_columns(h.wall_particle, h.wall_feature, h.wall_tx, h.wall_ty, h.wall_roll, old_walls_);
   std::sort(old_pairs_.begin(), old_pairs_.end());
   std::sort(old_walls_.begin(), old_walls_.end());
   histories_pending_ = true;
