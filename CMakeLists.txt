@@ -33,12 +33,14 @@ find_library(GMSH_LIBRARY NAMES gmsh REQUIRED)
 find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 
 # Library order (one way only; checked by tools/check_layering.sh):
-#   core <- config ; core <- mesh ; mesh <- dem ; (mesh, dem) <- io ; everything <- app
+#   core <- config ; core <- mesh ; mesh <- cfd ; mesh <- dem ; (cfd, dem) <- coupling ;
+#   (mesh, dem) <- io ; everything <- app
 add_subdirectory(src/core)
 add_subdirectory(src/config)
 add_subdirectory(src/mesh)
 add_subdirectory(src/cfd)
 add_subdirectory(src/dem)
+add_subdirectory(src/coupling)
 add_subdirectory(src/io)
 add_subdirectory(src/app)
 

@@ -10,7 +10,8 @@ declare -A allowed=(
   [cfd]="core mesh cfd"
   [dem]="core mesh dem"
   [io]="core mesh dem io"
-  [app]="core config mesh dem io app"
+  [coupling]="core mesh dem cfd coupling"
+  [app]="core config mesh dem cfd coupling io app"
 )
 bad=0
 for module in "${!allowed[@]}"; do

@@ -1,0 +1,52 @@
+// Void fraction of the gas in each CFD cell, Eq. 20 of the paper, in 2D: the cell volume is its
+// area times the particle diameter d_p, and a particle that straddles cells counts in each by the
+// share of it that lies there. The share is taken with a fixed set of equal-weight sample points
+// over the particle's circle (a Vogel sunflower spiral, uniform in area), each located in its
+// cell; a point outside the mesh (a particle pressed into a wall) counts in the cell of the
+// particle's centre. The weights sum to one, so the particles' volume is conserved exactly: the
+// sum over cells of solids volume equals the particles' total volume to round-off.
+//
+// Usage: VoidFraction vf(mesh, locator, {d_p, 0.3, 16}); vf.compute(particles);
+// Limitations: serial; the share is exact in the limit of many sample points (16 give the
+// cell shares to a few percent of a particle for cells larger than a particle).
+#pragma once
+
+#include <vector>
+
+#include "coupling/cell_locator.hpp"
+#include "dem/particle_store.hpp"
+#include "mesh/mesh.hpp"
+
+namespace ember::coupling {
+
+struct VoidFractionSettings {
+  double depth = 0;        // d_p: the depth of the 2D cells (Eq. 20) [m]
+  double minimum = 0.3;    // lower bound of alpha_f, keeps the drag correlations finite
+  int sample_points = 16;  // per particle
+};
+
+class VoidFraction {
+ public:
+  VoidFraction(const mesh::Mesh& mesh, const CellLocator& locator, VoidFractionSettings settings);
+
+  void compute(const dem::ParticleStore2& particles);
+
+  // Solids volume in each cell [m^3] (sums to the particles' volume).
+  [[nodiscard]] const std::vector<double>& solids_volume() const { return solids_volume_; }
+  // 1 - solids volume / (area d_p), bounded below by settings.minimum.
+  [[nodiscard]] const std::vector<double>& void_fraction() const { return void_fraction_; }
+  // The same before the bound (may be negative in cells smaller than a particle).
+  [[nodiscard]] double unbounded_void_fraction(int cell) const;
+  // Particles whose centre lies outside the mesh in the last compute() (not counted).
+  [[nodiscard]] std::size_t particles_outside() const { return outside_; }
+
+ private:
+  const mesh::Mesh& mesh_;
+  const CellLocator& locator_;
+  VoidFractionSettings settings_;
+  std::vector<Vec2> samples_;  // on the unit circle's disk
+  std::vector<double> solids_volume_, void_fraction_;
+  std::size_t outside_ = 0;
+};
+
+}  // namespace ember::coupling
