@@ -1,0 +1,92 @@
+// One particle and a gas that does not change (the coupling's per-particle terms, through the
+// DEM's external force and heat rate held over each step).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "coupling/drag/di_felice.hpp"
+#include "coupling/nusselt/ranz_marshall.hpp"
+#include "dem/dem_solver.hpp"
+#include "dem/insertion.hpp"
+
+namespace ember::coupling {
+namespace {
+
+constexpr double kRhoGas = 1.225, kMu = 1.72e-5, kGasK = 0.0242, kGasCp = 1006;  // Table 1
+constexpr double kD = 1e-3, kRhoP = 2600, kCp = 800, kG = 9.81;
+
+dem::DemSolver one_particle(double dt, Vec2 gravity) {
+  dem::ParticleStore2 p;
+  const double m = dem::sphere_mass(0.5 * kD, kRhoP);
+  p.add(0, {{0, 0}}, 0.5 * kD, m, dem::sphere_inertia(m, 0.5 * kD), m * kCp, 273);
+  dem::DemSettings s;
+  s.time_step = dt;
+  s.skin = 0.25e-3;
+  s.cell_size = 1.5e-3;
+  s.gravity = gravity;
+  s.particle_conductivity = s.wall_conductivity = 0.77;
+  dem::ContactParameters c;
+  c.normal_stiffness = 1e4;
+  c.restitution = 0.9;
+  return dem::DemSolver(s, dem::LinearSpringDashpot(c), dem::WallSet{}, std::move(p));
+}
+
+// Eq. 27 at its branches: Stokes below Re 1, Dallavalle's form above.
+TEST(DiFelice, DragCoefficientAndExponent) {
+  EXPECT_DOUBLE_EQ(DiFelice::drag_coefficient(0.5), 48.0);
+  EXPECT_NEAR(DiFelice::drag_coefficient(100), std::pow(0.63 + 0.48, 2), 1e-12);
+  EXPECT_NEAR(DiFelice::exponent(std::pow(10.0, 1.5)), 3.05, 1e-12);  // the dip of Eq. 26
+  EXPECT_NEAR(DiFelice::exponent(1e6), 3.7, 2e-3);
+}
+
+// A particle settling in still gas (alpha_f = 1) reaches the terminal velocity where drag
+// balances weight less buoyancy (Eq. 29, acting against gravity): F_d(v_t) = (rho_p - rho_f) V g,
+// solved here by bisection on the same law; the DEM integration must arrive there to 1%.
+TEST(DiFelice, SettlingParticleReachesTerminalVelocity) {
+  const double volume = std::numbers::pi * kD * kD * kD / 6;
+  const double net_weight = (kRhoP - kRhoGas) * volume * kG;
+  double lo = 0, hi = 50;
+  for (int k = 0; k < 200; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (DiFelice::force({{0, mid}}, 1.0, kD, kRhoGas, kMu)[1] < net_weight ? lo : hi) = mid;
+  }
+  const double v_terminal = 0.5 * (lo + hi);
+  dem::DemSolver s = one_particle(1e-4, {{0, -kG}});
+  for (int k = 0; k < 40000; ++k) {  // 4 s: many relaxation times v_t / g
+    auto& p = s.particles();
+    const Vec2 slip{{-p.v[0][0], -p.v[1][0]}};  // still gas
+    const Vec2 drag = DiFelice::force(slip, 1.0, kD, kRhoGas, kMu);
+    p.external_force[0][0] = drag[0];
+    p.external_force[1][0] = drag[1] + kRhoGas * volume * kG;  // Eq. 29, upwards
+    p.x[1][0] = 0;  // only the velocity matters: keep the particle on the (wall-less) grid
+    s.step();
+  }
+  EXPECT_NEAR(-s.particles().v[1][0], v_terminal, 0.01 * v_terminal);
+  // For scale: a 1 mm glass bead falls at about 7-8 m/s in air.
+  EXPECT_GT(v_terminal, 6.0);
+  EXPECT_LT(v_terminal, 9.0);
+}
+
+// A particle held in a uniform stream heats as a lumped capacitance with the Ranz-Marshall
+// coefficient: T_f - T = (T_f - T_0) exp(-t / tau), tau = m c_p / (Nu pi d k_f) (Eq. 31-32).
+TEST(RanzMarshall, HeldParticleHeatsAsLumpedCapacitance) {
+  const double u = 1.2, t_gas = 373, t0 = 273;
+  const double re = kRhoGas * kD * u / kMu;
+  const double nu = RanzMarshall::nusselt(re, kMu * kGasCp / kGasK);
+  const double m = dem::sphere_mass(0.5 * kD, kRhoP);
+  const double tau = m * kCp / (nu * std::numbers::pi * kD * kGasK);
+  const double dt = tau / 4000;
+  dem::DemSolver s = one_particle(dt, {});
+  s.frozen.assign(1, 1);
+  for (int k = 0; k < 4000; ++k) {
+    auto& p = s.particles();
+    p.external_heat_rate[0] = RanzMarshall::heat_rate(nu, kD, kGasK, t_gas, p.temperature[0]);
+    s.step();
+  }
+  const double left = (t_gas - s.particles().temperature[0]) / (t_gas - t0);
+  EXPECT_NEAR(left, std::exp(-1.0), 0.01 * std::exp(-1.0));
+}
+
+}  // namespace
+}  // namespace ember::coupling
