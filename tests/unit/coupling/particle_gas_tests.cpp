@@ -90,3 +90,59 @@ TEST(RanzMarshall, HeldParticleHeatsAsLumpedCapacitance) {
 
 }  // namespace
 }  // namespace ember::coupling
+
+#include <random>
+
+#include "coupling/exchange.hpp"
+#include "mesh/mesh_builder.hpp"
+
+namespace ember::coupling {
+namespace {
+
+// Newton's third law and the heat balance of Eqs. 30 and 33: for a random bed in a non-uniform
+// gas, the sum over particles of drag + buoyancy equals minus the sum over cells of the gas
+// source (explicit - implicit u_cell) times the cell volume, and the heat into the particles
+// equals minus the heat source of the gas, both to round-off.
+TEST(Exchange, MomentumAndHeatBalanceToRoundOff) {
+  const auto mesh = mesh::make_rectangle_mesh(10, 20, 0.05, 0.1);
+  const CellLocator locator(mesh, 1.25e-3);
+  const auto nc = static_cast<std::size_t>(mesh.n_cells());
+  std::vector<Vec2> u(nc);
+  std::vector<double> temperature(nc), alpha(nc);
+  for (std::size_t c = 0; c < nc; ++c) {
+    const Vec3& x = mesh.cell_centres[c];
+    u[c] = {{0.3 * std::sin(40 * x[1]), 1.2 + 0.5 * std::cos(60 * x[0])}};
+    temperature[c] = 300 + 500 * x[1];
+    alpha[c] = 0.45 + 0.5 * x[0] / 0.05;
+  }
+  dem::ParticleStore2 p;
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<double> ux(0.001, 0.049), uy(0.001, 0.099), uv(-0.5, 0.5);
+  const double m = dem::sphere_mass(0.5 * kD, kRhoP);
+  for (int k = 0; k < 1500; ++k) {
+    p.add(k, {{ux(rng), uy(rng)}}, 0.5 * kD, m, dem::sphere_inertia(m, 0.5 * kD), m * kCp, 273);
+    p.v[0].back() = uv(rng);
+    p.v[1].back() = uv(rng);
+  }
+  ExchangeSources sources;
+  exchange(mesh, locator, GasProperties{}, {{0, -kG}}, kD, u, temperature, alpha, p, sources);
+  Vec2 on_particles{}, on_gas{};
+  double heat_particles = 0, heat_gas = 0, scale = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    on_particles += Vec2{{p.external_force[0][i], p.external_force[1][i]}};
+    heat_particles += p.external_heat_rate[i];
+    scale += std::abs(p.external_force[1][i]);
+  }
+  for (std::size_t c = 0; c < nc; ++c) {
+    const double volume = mesh.cell_volumes[c] * kD;
+    on_gas += volume * (sources.momentum_explicit[c] - sources.momentum_implicit[c] * u[c]);
+    heat_gas += volume * sources.heat[c];
+  }
+  EXPECT_NEAR(on_particles[0], -on_gas[0], 1e-12 * scale);
+  EXPECT_NEAR(on_particles[1], -on_gas[1], 1e-12 * scale);
+  EXPECT_NEAR(heat_particles, -heat_gas, 1e-12 * std::abs(heat_particles));
+  EXPECT_GT(std::abs(heat_particles), 0.0);
+}
+
+}  // namespace
+}  // namespace ember::coupling

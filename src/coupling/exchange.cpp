@@ -1,0 +1,50 @@
+#include "coupling/exchange.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "coupling/drag/di_felice.hpp"
+#include "coupling/nusselt/ranz_marshall.hpp"
+
+namespace ember::coupling {
+
+void exchange(const mesh::Mesh& mesh, const CellLocator& locator, const GasProperties& gas,
+              const Vec2& gravity, double depth, const std::vector<Vec2>& gas_velocity,
+              const std::vector<double>& gas_temperature, const std::vector<double>& void_fraction,
+              dem::ParticleStore2& p, ExchangeSources& sources) {
+  const auto n_cells = static_cast<std::size_t>(mesh.n_cells());
+  sources.momentum_explicit.assign(n_cells, {});
+  sources.momentum_implicit.assign(n_cells, 0.0);
+  sources.heat.assign(n_cells, 0.0);
+  const double prandtl = gas.viscosity * gas.heat_capacity / gas.conductivity;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const int cell = locator.locate(p.position(i));
+    if (cell < 0) {  // outside the gas: no exchange
+      p.external_force[0][i] = p.external_force[1][i] = p.external_heat_rate[i] = 0;
+      continue;
+    }
+    const auto c = static_cast<std::size_t>(cell);
+    const double d = 2 * p.radius[i];
+    const double alpha = void_fraction[c];
+    const Vec2 slip = gas_velocity[c] - p.velocity(i);
+    const double speed = norm(slip);
+    const Vec2 drag = DiFelice::force(slip, alpha, d, gas.density, gas.viscosity);
+    const double beta = speed > 0 ? norm(drag) / speed : 0.0;
+    // Eq. 29: buoyancy, against gravity.
+    const Vec2 buoyancy = (-std::numbers::pi / 6 * d * d * d * gas.density) * gravity;
+    p.external_force[0][i] = drag[0] + buoyancy[0];
+    p.external_force[1][i] = drag[1] + buoyancy[1];
+    const double re = gas.density * d * alpha * speed / gas.viscosity;  // Eq. 28
+    const double q =
+        RanzMarshall::heat_rate(RanzMarshall::nusselt(re, prandtl), d, gas.conductivity,
+                                gas_temperature[c], p.temperature[i]);
+    p.external_heat_rate[i] = q;
+    // Eqs. 30, 33: the reactions, per unit cell volume V = area x d_p (Eq. 20).
+    const double volume = mesh.cell_volumes[c] * depth;
+    sources.momentum_explicit[c] += (1.0 / volume) * (beta * p.velocity(i) - buoyancy);
+    sources.momentum_implicit[c] += beta / volume;
+    sources.heat[c] -= q / volume;
+  }
+}
+
+}  // namespace ember::coupling
