@@ -1,3 +1,3 @@
 # The coupling of particles and gas (Eqs. 20, 24-33): locating particles in cells, void fraction.
-add_library(ember_coupling cell_locator.cpp exchange.cpp tube_bins.cpp void_fraction.cpp)
-target_link_libraries(ember_coupling PUBLIC ember_mesh ember_dem)
+add_library(ember_coupling cell_locator.cpp exchange.cpp models.cpp tube_bins.cpp void_fraction.cpp)
+target_link_libraries(ember_coupling PUBLIC ember_mesh ember_dem PRIVATE fmt::fmt)

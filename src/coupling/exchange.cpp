@@ -8,10 +8,11 @@
 
 namespace ember::coupling {
 
-void exchange(const mesh::Mesh& mesh, const CellLocator& locator, const GasProperties& gas,
-              const Vec2& gravity, double depth, const std::vector<Vec2>& gas_velocity,
-              const std::vector<double>& gas_temperature, const std::vector<double>& void_fraction,
-              dem::ParticleStore2& p, ExchangeSources& sources) {
+void exchange(const mesh::Mesh& mesh, const CellLocator& locator, const ExchangeModels& models,
+              const GasProperties& gas, const Vec2& gravity, double depth,
+              const std::vector<Vec2>& gas_velocity, const std::vector<double>& gas_temperature,
+              const std::vector<double>& void_fraction, dem::ParticleStore2& p,
+              ExchangeSources& sources) {
   const auto n_cells = static_cast<std::size_t>(mesh.n_cells());
   sources.momentum_explicit.assign(n_cells, {});
   sources.momentum_implicit.assign(n_cells, 0.0);
@@ -28,7 +29,7 @@ void exchange(const mesh::Mesh& mesh, const CellLocator& locator, const GasPrope
     const double alpha = void_fraction[c];
     const Vec2 slip = gas_velocity[c] - p.velocity(i);
     const double speed = norm(slip);
-    const Vec2 drag = DiFelice::force(slip, alpha, d, gas.density, gas.viscosity);
+    const Vec2 drag = models.drag->force(slip, alpha, d, gas.density, gas.viscosity);
     const double beta = speed > 0 ? norm(drag) / speed : 0.0;
     // Eq. 29: buoyancy, against gravity.
     const Vec2 buoyancy = (-std::numbers::pi / 6 * d * d * d * gas.density) * gravity;

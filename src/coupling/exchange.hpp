@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "coupling/cell_locator.hpp"
+#include "coupling/models.hpp"
 #include "dem/particle_store.hpp"
 #include "mesh/mesh.hpp"
 
@@ -32,12 +33,19 @@ struct ExchangeSources {
   std::vector<double> heat;               // [W/m3], into the gas: -sum q_pf / V (Eq. 33 times c_f)
 };
 
+// The laws the exchange uses (rows of the registries in models.hpp).
+struct ExchangeModels {
+  const DragModel* drag = &drag_models[0];
+  const NusseltModel* nusselt = &nusselt_models[0];
+};
+
 // Sets every particle's external_force (drag + buoyancy) and external_heat_rate (Eq. 31), and
 // fills `sources` per cell. gas_velocity, gas_temperature, void_fraction are cell fields;
 // depth is d_p of Eq. 20.
-void exchange(const mesh::Mesh& mesh, const CellLocator& locator, const GasProperties& gas,
-              const Vec2& gravity, double depth, const std::vector<Vec2>& gas_velocity,
-              const std::vector<double>& gas_temperature, const std::vector<double>& void_fraction,
-              dem::ParticleStore2& particles, ExchangeSources& sources);
+void exchange(const mesh::Mesh& mesh, const CellLocator& locator, const ExchangeModels& models,
+              const GasProperties& gas, const Vec2& gravity, double depth,
+              const std::vector<Vec2>& gas_velocity, const std::vector<double>& gas_temperature,
+              const std::vector<double>& void_fraction, dem::ParticleStore2& particles,
+              ExchangeSources& sources);
 
 }  // namespace ember::coupling

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "coupling/drag/di_felice.hpp"
+#include "coupling/models.hpp"
 #include "coupling/nusselt/ranz_marshall.hpp"
 #include "dem/dem_solver.hpp"
 #include "dem/insertion.hpp"
@@ -30,6 +31,18 @@ dem::DemSolver one_particle(double dt, Vec2 gravity) {
   c.normal_stiffness = 1e4;
   c.restitution = 0.9;
   return dem::DemSolver(s, dem::LinearSpringDashpot(c), dem::WallSet{}, std::move(p));
+}
+
+// The registries: names as in the case file, unknown names listed.
+TEST(CouplingModels, RegistriesFindByNameAndListTheValidOnes) {
+  EXPECT_EQ(drag_model("di_felice").force, &DiFelice::force);
+  EXPECT_EQ(nusselt_model("ranz_marshall").nusselt, &RanzMarshall::nusselt);
+  try {
+    (void)drag_model("ergun");
+    FAIL();
+  } catch (const std::exception& e) {
+    EXPECT_STREQ(e.what(), "unknown drag model 'ergun'; allowed: di_felice");
+  }
 }
 
 // Eq. 27 at its branches: Stokes below Re 1, Dallavalle's form above.
@@ -125,7 +138,8 @@ TEST(Exchange, MomentumAndHeatBalanceToRoundOff) {
     p.v[1].back() = uv(rng);
   }
   ExchangeSources sources;
-  exchange(mesh, locator, GasProperties{}, {{0, -kG}}, kD, u, temperature, alpha, p, sources);
+  exchange(mesh, locator, ExchangeModels{}, GasProperties{}, {{0, -kG}}, kD, u, temperature, alpha,
+           p, sources);
   Vec2 on_particles{}, on_gas{};
   double heat_particles = 0, heat_gas = 0, scale = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
