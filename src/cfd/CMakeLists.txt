@@ -2,5 +2,6 @@
 # Depends on core and mesh only (tools/check_layering.sh).
 find_package(Eigen3 REQUIRED)
 add_library(ember_cfd linear_system.cpp linear_solver.cpp gradient.cpp boundary_condition.cpp
-                      convection_scheme.cpp discretisation.cpp scalar_transport.cpp simplec.cpp)
+                      convection_scheme.cpp discretisation.cpp scalar_transport.cpp simplec.cpp
+                      turbulence.cpp energy.cpp)
 target_link_libraries(ember_cfd PUBLIC ember_mesh Eigen3::Eigen)

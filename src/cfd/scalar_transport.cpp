@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "cfd/discretisation.hpp"
+#include "cfd/turbulence.hpp"
 #include "core/error.hpp"
 
 namespace ember::cfd {
@@ -31,6 +32,8 @@ template std::vector<const ScalarBoundarySpec*> specs_by_patch(
     const mesh::Mesh&, const std::vector<ScalarBoundarySpec>&);
 template std::vector<const FlowBoundarySpec*> specs_by_patch(const mesh::Mesh&,
                                                              const std::vector<FlowBoundarySpec>&);
+template std::vector<const TurbulenceBoundarySpec*> specs_by_patch(
+    const mesh::Mesh&, const std::vector<TurbulenceBoundarySpec>&);
 
 ScalarTransport::ScalarTransport(const mesh::Mesh& m,
                                  const std::vector<ScalarBoundarySpec>& boundaries,
@@ -67,6 +70,13 @@ void ScalarTransport::update_boundary() {
 
 std::vector<double> ScalarTransport::boundary_values() const {
   return bc_.face_values(*mesh_, phi_);
+}
+
+std::vector<double> ScalarTransport::boundary_diffusive_flux(std::span<const double> gamma) const {
+  const mesh::Mesh& m = *mesh_;
+  std::vector<double> flux(m.n_faces());
+  diffusive_flux(m, gamma, bc_, phi_, grad_, flux);
+  return {flux.begin() + m.n_internal_faces(), flux.end()};
 }
 
 double ScalarTransport::iterate(const ScalarEquationTerms& t) {

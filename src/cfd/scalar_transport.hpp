@@ -45,6 +45,13 @@ class ScalarTransport {
   [[nodiscard]] const CellScalarField& values() const { return phi_; }
   [[nodiscard]] const CellVectorField& gradient() const { return grad_; }
   [[nodiscard]] std::vector<double> boundary_values() const;
+  // Gamma_f |S_f| dphi/dn on every boundary face (n outward, so positive into the domain when
+  // the boundary value is the larger), exactly the boundary flux the matrix contains
+  // (diffusive_flux with the current conditions and gradient): the wall heat flux / c_f.
+  [[nodiscard]] std::vector<double> boundary_diffusive_flux(std::span<const double> gamma) const;
+  // phi_old <- phi: the start of an implicit Euler step driven by iterate() (for equations
+  // whose outer iterations are interleaved with another solver's, e.g. k-epsilon with SIMPLEC).
+  void store_old() { phi_old_ = phi_; }
 
   // One assemble-and-solve pass; returns the normalised residual before the solve.
   double iterate(const ScalarEquationTerms& terms);

@@ -60,7 +60,8 @@ FlowSolver::FlowSolver(const mesh::Mesh& m, FluidProperties fluid,
       source_explicit_(m.n_cells()),
       source_implicit_(m.n_cells(), 0.0),
       flux_(m.n_faces(), 0.0),
-      flux_old_(m.n_faces(), 0.0) {
+      flux_old_(m.n_faces(), 0.0),
+      mu_eff_(m.n_faces(), fluid.viscosity) {
   if (fluid_.density <= 0.0 || fluid_.viscosity < 0.0) {
     throw InputError("cfd: density must be positive and viscosity not negative");
   }
@@ -120,6 +121,17 @@ Vec3 FlowSolver::boundary_velocity(int face) const {
   return ub;
 }
 
+std::array<CellVectorField, 3> FlowSolver::velocity_gradient() {
+  std::array<CellVectorField, 3> grad;
+  for (int k = 0; k < mesh_->dimension; ++k) {
+    velocity_boundary(k);
+    const CellScalarField uk = component(u_, k);
+    grad[k] = velocity_gradient_->compute(uk, velocity_bc_[k].face_values(*mesh_, uk));
+  }
+  for (int k = mesh_->dimension; k < 3; ++k) grad[k].assign(mesh_->n_cells(), Vec3{});
+  return grad;
+}
+
 void FlowSolver::initialise_flux() {
   const mesh::Mesh& m = *mesh_;
   for (int k = 0; k < m.dimension; ++k) velocity_boundary(k);
@@ -151,7 +163,7 @@ FlowIterationReport FlowSolver::iterate(double time_step) {
   const FaceScalarField alpha_f = interpolate(m, alpha_);
   const FaceScalarField alpha_old_f = interpolate(m, alpha_old_);
   FaceScalarField gamma(m.n_faces());
-  for (int f = 0; f < m.n_faces(); ++f) gamma[f] = alpha_f[f] * fluid_.viscosity;
+  for (int f = 0; f < m.n_faces(); ++f) gamma[f] = alpha_f[f] * mu_eff_[f];
   CellScalarField rho_alpha(nc), rho_alpha_old(nc);
   for (int c = 0; c < nc; ++c) {
     rho_alpha[c] = rho * alpha_[c];

@@ -29,7 +29,9 @@
 //   gas: {convection: linear_upwind, velocity_relaxation: 0.8, pressure_relaxation: 1.0,
 //         non_orthogonal_correctors: 1, momentum_solver: {type: bicgstab_ilu, tolerance: 1e-8},
 //         pressure_solver: {type: cg_ic, tolerance: 1e-10}}
-// Limitations: laminar (mu_eff = mu; k-epsilon not built yet), constant density, no gravity
+// mu_eff: a face field, the fluid's viscosity unless a turbulence model (turbulence.hpp) writes
+// mu + mu_t into effective_viscosity(), with the wall-function value on wall faces.
+// Limitations: constant density, no gravity
 // term (pass it in S_explicit), no backflow treatment at pressure outlets, 2D meshes.
 #pragma once
 
@@ -48,7 +50,7 @@ namespace ember::cfd {
 
 struct FluidProperties {
   double density = 1.0;    // rho [kg/m^3]
-  double viscosity = 1.0;  // mu_eff [Pa s]
+  double viscosity = 1.0;  // molecular mu [Pa s]; mu_eff = mu + mu_t per face, see below
 };
 
 struct FlowSettings {
@@ -82,6 +84,19 @@ class FlowSolver {
   [[nodiscard]] CellScalarField& momentum_source_coefficient() { return source_implicit_; }
   [[nodiscard]] const FaceScalarField& mass_flux() const { return flux_; }
   [[nodiscard]] const mesh::Mesh& mesh() const { return *mesh_; }
+  [[nodiscard]] const FluidProperties& fluid() const { return fluid_; }
+  [[nodiscard]] const CellVectorField& velocity() const { return u_; }
+  [[nodiscard]] const CellScalarField& void_fraction() const { return alpha_; }
+  // Void fraction at the start of the step being taken (equal to void_fraction() when steady).
+  [[nodiscard]] const CellScalarField& void_fraction_old() const { return alpha_old_; }
+  // mu_eff on every face [Pa s] (Eq. 19's mu_eff = mu + mu_t); filled with mu at construction.
+  [[nodiscard]] FaceScalarField& effective_viscosity() { return mu_eff_; }
+  [[nodiscard]] const FaceScalarField& effective_viscosity() const { return mu_eff_; }
+  // Velocity on boundary face `face` from its condition and the current cell velocity.
+  [[nodiscard]] Vec3 boundary_velocity(int face) const;
+  // Least-squares gradients of the velocity components (grad u_k for k < dimension), from the
+  // current velocity and its boundary values.
+  [[nodiscard]] std::array<CellVectorField, 3> velocity_gradient();
   // Pressure on the boundary faces (n_boundary_faces).
   [[nodiscard]] std::vector<double> boundary_pressure() const;
 
@@ -106,7 +121,6 @@ class FlowSolver {
  private:
   void velocity_boundary(int k);
   void pressure_boundary();
-  [[nodiscard]] Vec3 boundary_velocity(int face) const;
 
   const mesh::Mesh* mesh_;
   FluidProperties fluid_;
@@ -127,6 +141,7 @@ class FlowSolver {
   CellVectorField source_explicit_;
   CellScalarField source_implicit_;
   FaceScalarField flux_, flux_old_;
+  FaceScalarField mu_eff_;
   double time_step_ = 0.0;  // of the last iteration (0: steady)
   FlowIterationReport report_;
 };

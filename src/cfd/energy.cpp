@@ -1,0 +1,99 @@
+#include "cfd/energy.hpp"
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+
+namespace ember::cfd {
+namespace {
+
+std::vector<ScalarBoundarySpec> temperature_specs(const std::vector<ThermalBoundarySpec>& specs) {
+  std::vector<ScalarBoundarySpec> out;
+  for (const ThermalBoundarySpec& s : specs) {
+    if (s.type == "fixed_temperature" || s.type == "inlet") {
+      out.push_back({s.patch, "fixed_value", s.temperature, nullptr});
+    } else if (s.type == "adiabatic" || s.type == "outlet") {
+      out.push_back({s.patch, "zero_gradient", 0.0, nullptr});
+    } else {
+      throw InputError(
+          fmt::format("cfd: unknown thermal boundary '{}' on patch '{}'; valid: fixed_temperature, "
+                      "adiabatic, inlet, outlet",
+                      s.type, s.patch));
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+EnergySolver::EnergySolver(const mesh::Mesh& m, FluidProperties fluid, ThermalProperties thermal,
+                           const std::vector<ThermalBoundarySpec>& boundaries,
+                           ScalarTransportSettings settings)
+    : mesh_(&m),
+      fluid_(fluid),
+      thermal_(thermal),
+      t_(m, temperature_specs(boundaries), std::move(settings)),
+      q_(m.n_cells(), 0.0),
+      gamma_(m.n_faces(), 0.0) {
+  if (thermal_.specific_heat <= 0.0 || thermal_.conductivity < 0.0 ||
+      thermal_.prandtl_turbulent <= 0.0) {
+    throw InputError("cfd: specific heat and Pr_t must be positive, conductivity not negative");
+  }
+}
+
+double EnergySolver::iterate(const FlowSolver& flow, const TurbulenceModel* turbulence,
+                             double time_step) {
+  const mesh::Mesh& m = *mesh_;
+  const int nc = m.n_cells();
+  const double cp = thermal_.specific_heat;
+  const CellScalarField& alpha = flow.void_fraction();
+  const FaceScalarField alpha_f = interpolate(m, alpha);
+  // k_eff / c_f = k_f / c_f + mu_t / Pr_t on the faces; the wall function replaces the wall
+  // faces' value (without alpha), then alpha multiplies all.
+  FaceScalarField mu_t_f(m.n_faces(), 0.0);
+  if (turbulence) mu_t_f = interpolate(m, turbulence->turbulent_viscosity());
+  for (int f = 0; f < m.n_faces(); ++f) {
+    gamma_[f] = thermal_.conductivity / cp + mu_t_f[f] / thermal_.prandtl_turbulent;
+  }
+  if (turbulence) {
+    const double prandtl = fluid_.viscosity * cp / thermal_.conductivity;
+    turbulence->thermal_wall_diffusivity(prandtl, thermal_.prandtl_turbulent, gamma_);
+  }
+  for (int f = 0; f < m.n_faces(); ++f) gamma_[f] *= alpha_f[f];
+
+  CellScalarField source(nc), rho_alpha(nc), rho_alpha_old(nc);
+  for (int c = 0; c < nc; ++c) {
+    source[c] = q_[c] / cp;
+    rho_alpha[c] = fluid_.density * alpha[c];
+    rho_alpha_old[c] = fluid_.density * flow.void_fraction_old()[c];
+  }
+  ScalarEquationTerms terms;
+  terms.mass_flux = flow.mass_flux();
+  terms.diffusivity = gamma_;
+  terms.source_explicit = source;
+  terms.rho_alpha = rho_alpha;
+  terms.rho_alpha_old = rho_alpha_old;
+  terms.time_step = time_step;
+  return t_.iterate(terms);
+}
+
+int EnergySolver::solve_steady(const FlowSolver& flow, const TurbulenceModel* turbulence,
+                               double tolerance, int max_iterations) {
+  double residual = 0.0;
+  for (int i = 0; i < max_iterations; ++i) {
+    residual = iterate(flow, turbulence);
+    if (residual < tolerance) return i + 1;
+  }
+  throw RunError(
+      fmt::format("cfd: energy equation not converged after {} iterations (residual "
+                  "{:.3e}, tolerance {:.1e})",
+                  max_iterations, residual, tolerance));
+}
+
+std::vector<double> EnergySolver::wall_heat_flux() const {
+  std::vector<double> q = t_.boundary_diffusive_flux(gamma_);
+  for (double& v : q) v *= thermal_.specific_heat;
+  return q;
+}
+
+}  // namespace ember::cfd
