@@ -1,6 +1,7 @@
 #include "app/case_setup.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include <algorithm>
 
@@ -17,7 +18,11 @@ CaseSetup prepare_case(const std::filesystem::path& case_file) {
   s.config = config::load_case(case_file);
   const auto& c = s.config;
   const std::string where = case_file.string();
+  // Gmsh sets OpenMP's thread count to its own (1): keep the one asked for (--threads,
+  // OMP_NUM_THREADS), or every run would go on one thread.
+  const int threads = omp_get_max_threads();
   s.mesh = mesh::load_mesh(c.mesh.file, c.mesh.parameters);
+  omp_set_num_threads(threads);
 
   std::vector<dem::WallProperties> walls;
   for (const auto& w : c.walls) {

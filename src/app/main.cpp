@@ -1,7 +1,9 @@
 // ember: CFD-DEM for fluidized beds with heat transfer. Command line entry point.
 //
-// Exit codes: 0 success, 1 unexpected failure, 2 bad input (case, mesh, restart), 3 the run
-// failed (instability, escaped particle, bed that will not settle).
+// Exit codes: 0 success, 1 unexpected failure, 2 bad input (case, mesh, restart, checkpoint),
+// 3 the run failed (instability, escaped particle, bed that will not settle), 4 stopped on
+// request after writing a checkpoint, 130 aborted by a second SIGINT / SIGTERM
+// (docs/run-control.md).
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
@@ -29,6 +31,22 @@ int run_cli(int argc, char** argv) {
   run->add_option("-o,--output", run_options.output, "output folder (default: runs/<case name>)");
   run->add_flag("--overwrite", run_options.overwrite, "replace an earlier run in the folder");
   run->add_option("-t,--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all)");
+  run->add_option("--restart", run_options.restart,
+                  "go on from this checkpoint (checkpoint_<step>.h5) of the same case");
+  run->add_option(
+      "--until", run_options.until,
+      "stop with a checkpoint (exit code 4) at this simulated time of the run phase [s]");
+
+  std::filesystem::path resume_folder;
+  double resume_until = -1;
+  auto* resume = cli.add_subcommand("resume", "go on with a run from its newest checkpoint");
+  resume->add_option("folder", resume_folder, "output folder of the run")->required();
+  int resume_threads = 0;
+  resume->add_option("-t,--threads", resume_threads,
+                     "OpenMP threads (default: OMP_NUM_THREADS or all)");
+  resume->add_option("--until", resume_until,
+                     "stop with a checkpoint (exit code 4) at this simulated time of the run "
+                     "phase [s]");
 
   auto* check = cli.add_subcommand("check", "validate a case (and its mesh) without running it");
   check->add_option("case", case_file, "case file (YAML)")->required();
@@ -61,6 +79,10 @@ int run_cli(int argc, char** argv) {
   }
 
   try {
+    if (resume->parsed()) {
+      threads = resume_threads;
+      run_options.until = resume_until;
+    }
     if (threads > 0) omp_set_num_threads(threads);
     if (cli.got_subcommand("schema")) {
       std::cout << config::schema_markdown();
@@ -75,6 +97,13 @@ int run_cli(int argc, char** argv) {
       const app::CaseSetup setup = app::prepare_case(case_file);
       if (run_options.output.empty())
         run_options.output = std::filesystem::path("runs") / setup.config.name;
+      return app::run_case(setup, run_options);
+    }
+    if (resume->parsed()) {
+      run_options.restart = app::newest_checkpoint(resume_folder);
+      run_options.output = resume_folder;
+      const app::CaseSetup setup =
+          app::prepare_case(app::case_of_checkpoint(run_options.restart, resume_folder));
       return app::run_case(setup, run_options);
     }
     if (bench_dem->parsed()) return app::bench_dem(bench_options);

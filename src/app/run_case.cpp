@@ -5,13 +5,19 @@
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
+#include <optional>
+#include <sstream>
 
+#include "app/run_control.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/timer.hpp"
+#include "io/checkpoint.hpp"
 #include "io/contact_history.hpp"
 #include "io/pvd_series.hpp"
 #include "io/restart.hpp"
@@ -23,12 +29,19 @@ namespace {
 
 namespace fs = std::filesystem;
 
-void prepare_output_folder(const RunOptions& o) {
-  if (fs::exists(o.output / "run.log") && !o.overwrite) {
+// Steps between the checks of the particles (speed, finite values, inside the domain).
+constexpr std::int64_t health_every = 100;
+// Steps between copies of the last good state kept in memory (written if the run fails).
+constexpr std::int64_t good_state_every = 500;
+// Steps between looks for the control files.
+constexpr std::int64_t control_files_every = 200;
+
+void prepare_output_folder(const RunOptions& o, bool resuming) {
+  if (!resuming && fs::exists(o.output / "run.log") && !o.overwrite) {
     throw InputError(fmt::format(
-        "output folder '{}' holds an earlier run (run.log); pass --overwrite to replace it, or "
-        "choose another folder with -o",
-        o.output.string()));
+        "output folder '{}' holds an earlier run (run.log); pass --overwrite to replace it, "
+        "`ember resume {}` to go on from its newest checkpoint, or choose another folder with -o",
+        o.output.string(), o.output.string()));
   }
   std::error_code ec;
   fs::create_directories(o.output / "particles", ec);
@@ -36,12 +49,16 @@ void prepare_output_folder(const RunOptions& o) {
     throw InputError(
         fmt::format("cannot create output folder '{}': {}", o.output.string(), ec.message()));
   }
+  if (!resuming) {
+    // A new run: an earlier run's checkpoints would be taken for this one's by `ember resume`.
+    for (const fs::path& p : io::list_checkpoints(o.output)) fs::remove(p, ec);
+  }
 }
 
-std::shared_ptr<spdlog::logger> make_logger(const fs::path& folder) {
+std::shared_ptr<spdlog::logger> make_logger(const fs::path& folder, bool append) {
   auto console = std::make_shared<spdlog::sinks::stdout_color_sink_mt>();
   auto file =
-      std::make_shared<spdlog::sinks::basic_file_sink_mt>((folder / "run.log").string(), true);
+      std::make_shared<spdlog::sinks::basic_file_sink_mt>((folder / "run.log").string(), !append);
   auto log = std::make_shared<spdlog::logger>("ember", spdlog::sinks_init_list{console, file});
   log->set_pattern("[%H:%M:%S] %v");
   log->flush_on(spdlog::level::info);
@@ -53,6 +70,16 @@ class SnapshotWriter {
  public:
   SnapshotWriter(const fs::path& folder, double interval)
       : folder_(folder), interval_(interval), series_(folder / "particles.pvd") {}
+  // Goes on with an earlier run's series: entries after `time` (written after the checkpoint)
+  // are dropped, the next file number and due time are the checkpoint's.
+  SnapshotWriter(const fs::path& folder, double interval, double time, int count, double next)
+      : folder_(folder),
+        interval_(interval),
+        next_(next),
+        count_(count),
+        series_(io::PvdSeries::resume(folder / "particles.pvd")) {
+    series_.drop_after(time);
+  }
 
   void maybe_write(const dem::DemSolver& s) {
     if (interval_ <= 0 || s.time() + 0.5 * s.settings().time_step < next_) return;
@@ -65,6 +92,7 @@ class SnapshotWriter {
     series_.add(s.time(), rel);
   }
   [[nodiscard]] int count() const { return count_; }
+  [[nodiscard]] double next() const { return next_; }
 
  private:
   fs::path folder_;
@@ -74,13 +102,134 @@ class SnapshotWriter {
   io::PvdSeries series_;
 };
 
+// A stop request while the bed is being filled: there is no checkpoint of a fill.
+struct StopWhileFilling {};
+
+// The first line where two texts differ, for the mismatch message.
+std::string first_difference(const std::string& a, const std::string& b) {
+  std::istringstream sa(a), sb(b);
+  std::string la, lb;
+  for (int line = 1;; ++line) {
+    const bool ha = static_cast<bool>(std::getline(sa, la));
+    const bool hb = static_cast<bool>(std::getline(sb, lb));
+    if (!ha && !hb) return "";
+    if (!ha) la = "(end)";
+    if (!hb) lb = "(end)";
+    if (la != lb) {
+      return fmt::format("line {} of the resolved case: checkpoint '{}', case '{}'", line, la, lb);
+    }
+  }
+}
+
+void check_checkpoint_matches(const io::CheckpointData& ck, const config::CaseConfig& c,
+                              const fs::path& file) {
+  if (ck.restart.info.case_name != c.name) {
+    throw InputError(fmt::format(
+        "{}: checkpoint of case '{}', not of case '{}' ({}); resume a checkpoint with the case "
+        "that wrote it",
+        file.string(), ck.restart.info.case_name, c.name, c.file.string()));
+  }
+  const std::string text = config::resolved_yaml(c);
+  if (ck.restart.info.case_text != text) {
+    throw InputError(fmt::format(
+        "{}: checkpoint written from another version of case '{}' ({}): {}; a resumed run "
+        "must use the case that wrote the checkpoint (start a new run to change it)",
+        file.string(), c.name, c.file.string(), first_difference(ck.restart.info.case_text, text)));
+  }
+}
+
+// What is wrong with the particles, or nothing: a non-finite or too fast velocity, or a
+// position outside the mesh's box (with a diameter and the walls' oscillation amplitude of
+// margin).
+std::optional<std::string> particle_problem(const dem::DemSolver& s, const mesh::BoundingBox& box,
+                                            double max_speed) {
+  const auto& p = s.particles();
+  double wall_travel = 0;  // oscillating walls may carry particles past the mesh's box
+  for (const auto& w : s.walls().walls)
+    wall_travel = std::max(wall_travel, norm(w.oscillation_amplitude));
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double vx = p.v[0][i], vy = p.v[1][i], x = p.x[0][i], y = p.x[1][i];
+    if (!std::isfinite(vx) || !std::isfinite(vy) || !std::isfinite(p.omega[i]) ||
+        !std::isfinite(x) || !std::isfinite(y)) {
+      return fmt::format(
+          "particle {} has a non-finite state at t = {:.6g} s (step {}): position ({:.6g}, "
+          "{:.6g}) m, velocity ({:.6g}, {:.6g}) m/s; likely causes: a time step too large for "
+          "the contact stiffness, or a damaged initial state",
+          p.id[i], s.time(), s.step_count(), x, y, vx, vy);
+    }
+    const double speed = std::hypot(vx, vy);
+    if (speed > max_speed) {
+      return fmt::format(
+          "particle {} moves at {:.6g} m/s at t = {:.6g} s (step {}), above run.max_speed = {:g} "
+          "m/s: position ({:.6g}, {:.6g}) m, velocity ({:.6g}, {:.6g}) m/s; likely causes: "
+          "overlaps too deep for the stiffness (a time step too large, particles placed "
+          "overlapping), a wall moving too fast, or a limit too low for the case",
+          p.id[i], speed, s.time(), s.step_count(), max_speed, x, y, vx, vy);
+    }
+    const double margin = 2 * p.radius[i] + wall_travel;
+    if (x < box.min[0] - margin || x > box.max[0] + margin || y < box.min[1] - margin ||
+        y > box.max[1] + margin) {
+      return fmt::format(
+          "particle {} left the domain at t = {:.6g} s (step {}): position ({:.6g}, {:.6g}) m, "
+          "velocity ({:.6g}, {:.6g}) m/s, outside the mesh [{:g}, {:g}] x [{:g}, {:g}] m; likely "
+          "causes: a gap in the walls (a boundary patch not listed under walls:), or a time step "
+          "too large for the stiffness",
+          p.id[i], s.time(), s.step_count(), x, y, vx, vy, box.min[0], box.max[0], box.min[1],
+          box.max[1]);
+    }
+  }
+  return std::nullopt;
+}
+
+// A state of the run, complete enough to be written as a checkpoint later.
+struct SavedState {
+  dem::ParticleStore2 particles;
+  io::RestartInfo info;
+  io::RestartExtras extras;
+  io::CheckpointState state;
+};
+
+std::string clock_text(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "--:--:--";
+  const auto s = static_cast<long long>(seconds + 0.5);
+  return fmt::format("{}:{:02d}:{:02d}", s / 3600, (s / 60) % 60, s % 60);
+}
+
 }  // namespace
+
+fs::path newest_checkpoint(const fs::path& folder) {
+  if (!fs::is_directory(folder)) {
+    throw InputError(fmt::format("'{}' is not a folder of an ember run", folder.string()));
+  }
+  const auto all = io::list_checkpoints(folder);
+  if (all.empty()) {
+    throw InputError(
+        fmt::format("'{}' holds no checkpoint (checkpoint_<step>.h5): nothing to resume; set "
+                    "checkpoint.interval in the case, or stop runs with SIGINT or a 'stop' file",
+                    folder.string()));
+  }
+  return all.back();
+}
+
+fs::path case_of_checkpoint(const fs::path& checkpoint, const fs::path& folder) {
+  const io::RestartData r = io::read_restart(checkpoint);
+  const fs::path file = folder / "resumed_case.yaml";
+  write_file_atomically(file, [&](std::ostream& out) { out << r.info.case_text; });
+  return file;
+}
 
 int run_case(const CaseSetup& setup, const RunOptions& options) {
   const auto& c = setup.config;
-  prepare_output_folder(options);
-  auto log = make_logger(options.output);
-  log->info("ember run {} -> {} ({} threads)", c.file.string(), options.output.string(),
+  const bool resuming = !options.restart.empty();
+  std::optional<io::CheckpointData> ck;
+  if (resuming) {
+    ck = io::read_checkpoint(options.restart);
+    check_checkpoint_matches(*ck, c, options.restart);
+  }
+  prepare_output_folder(options, resuming);
+  const fs::path& out = options.output;
+  auto log = make_logger(out, resuming);
+  log->info("ember run {} -> {} ({} threads)", c.file.string(), out.string(),
             omp_get_max_threads());
   log->info("resolved case:\n{}", config::resolved_yaml(c));
   log->info("mesh {}: {} cells, {} wall segments", c.mesh.file.string(), setup.mesh.n_cells(),
@@ -93,29 +242,77 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
     segs.push_back({setup.walls.vertices[s[0]], setup.walls.vertices[s[1]]});
     names.push_back(setup.walls.walls[setup.walls.segment_wall[k]].name);
   }
-  io::write_segments_csv(options.output / "walls.csv", segs, names);
+  io::write_segments_csv(out / "walls.csv", segs, names);
 
+  RunControl control(out);
   Stopwatch wall_clock;
-  InitialState state = initial_state(setup);
-  log->info("{} particles {}", state.particles.size(),
-            c.fill ? "inserted at random" : "read from " + c.restart.read.string());
-  dem::DemSolver solver = make_solver(setup, std::move(state));
-  SnapshotWriter snapshots(options.output, c.output.particles_interval);
-  snapshots.maybe_write(solver);
+  const double dt = c.dem.time_step;
+  io::CheckpointState state;
+  std::optional<dem::DemSolver> solver_slot;
+  std::optional<SnapshotWriter> snapshot_slot;
 
-  double settle_time = 0, settle_energy = 0;
-  if (c.fill) {
+  if (resuming) {
+    io::RestartData& r = ck->restart;
+    auto histories = io::resume_state_from(r.extras, r.particles, options.restart.string());
+    InitialState init;
+    init.particles = std::move(r.particles);
+    init.time = r.info.time;
+    init.histories = std::move(histories);
+    solver_slot.emplace(make_solver(setup, std::move(init)));
+    solver_slot->set_step_count(r.info.step);
+    state = ck->state;
+    snapshot_slot.emplace(out, c.output.particles_interval, r.info.time,
+                          static_cast<int>(state.snapshot_count), state.next_snapshot_time);
+    // Checkpoints after the one resumed from belong to a future this run replaces.
+    for (const fs::path& p : io::list_checkpoints(out)) {
+      if (io::checkpoint_step(p) > r.info.step) {
+        log->info("removing {}: it comes after the checkpoint resumed from", p.string());
+        fs::remove(p);
+      }
+    }
+    log->info("resumed from {}: t = {:.6g} s, step {}, run phase at {:.6g} s of {:g} s",
+              options.restart.string(), r.info.time, r.info.step,
+              static_cast<double>(state.run_step) * dt, c.run.end_time);
+  } else {
+    InitialState init = initial_state(setup);
+    log->info("{} particles {}", init.particles.size(),
+              c.fill ? "inserted at random" : "read from " + c.restart.read.string());
+    solver_slot.emplace(make_solver(setup, std::move(init)));
+    snapshot_slot.emplace(out, c.output.particles_interval);
+    snapshot_slot->maybe_write(*solver_slot);
+  }
+  dem::DemSolver& solver = *solver_slot;
+  SnapshotWriter& snapshots = *snapshot_slot;
+
+  if (c.fill && !resuming) {
     double last_log = -1;
-    const auto result = dem::settle(
-        solver, c.fill->settle_kinetic_energy, c.fill->max_time, 100,
-        [&](const dem::SettleResult& r) {
-          snapshots.maybe_write(solver);
-          if (r.time - last_log >= 0.05) {
-            log->info("settling: t = {:.3f} s, mean kinetic energy {:.3e} J per particle", r.time,
-                      r.mean_kinetic_energy);
-            last_log = r.time;
-          }
-        });
+    dem::SettleResult result;
+    try {
+      result = dem::settle(solver, c.fill->settle_kinetic_energy, c.fill->max_time, 100,
+                           [&](const dem::SettleResult& r) {
+                             snapshots.maybe_write(solver);
+                             const Request q = control.poll(true);
+                             if (q == Request::stop) throw StopWhileFilling{};
+                             if (q == Request::save_state) {
+                               log->info(
+                                   "save-state request ignored while filling: checkpoints "
+                                   "begin once the bed is ready");
+                             }
+                             if (r.time - last_log >= 0.05) {
+                               log->info(
+                                   "settling: t = {:.3f} s, mean kinetic energy {:.3e} J per "
+                                   "particle",
+                                   r.time, r.mean_kinetic_energy);
+                               last_log = r.time;
+                             }
+                           });
+    } catch (const StopWhileFilling&) {
+      log->info(
+          "stopped while filling (t = {:.4f} s, step {}): no checkpoint is written before the bed "
+          "is ready; run the case again to start over",
+          solver.time(), solver.step_count());
+      return exit_stopped;
+    }
     if (!result.settled) {
       throw RunError(fmt::format(
           "fill: the bed did not settle within fill.max_time = {} s: mean kinetic energy "
@@ -123,56 +320,193 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
           "fill.max_time or the threshold",
           c.fill->max_time, result.mean_kinetic_energy, c.fill->settle_kinetic_energy));
     }
-    settle_time = result.time;
-    settle_energy = result.mean_kinetic_energy;
+    state.settle_time = result.time;
+    state.settle_mean_kinetic_energy = result.mean_kinetic_energy;
     log->info("settled after {:.3f} s ({} steps): mean kinetic energy {:.3e} J per particle",
               result.time, result.steps, result.mean_kinetic_energy);
   }
-  if (!c.restart.write.empty()) {
+  if (!c.restart.write.empty() && !resuming) {
     io::RestartInfo info{solver.time(), solver.step_count(), c.name, config::resolved_yaml(c)};
-    io::write_restart(options.output / c.restart.write, solver.particles(), info,
-                      io::resume_extras(solver));
-    log->info("packed bed written to {}", (options.output / c.restart.write).string());
+    io::write_restart(out / c.restart.write, solver.particles(), info, io::resume_extras(solver));
+    log->info("packed bed written to {}", (out / c.restart.write).string());
+  }
+  if (!resuming) state.run_start_time = solver.time();
+
+  // The run phase, resumable from any checkpoint.
+  const std::string case_text = config::resolved_yaml(c);
+  const auto steps = static_cast<std::int64_t>(std::llround(c.run.end_time / dt));
+  const std::int64_t until_step =
+      options.until >= 0
+          ? std::min(steps, static_cast<std::int64_t>(std::llround(options.until / dt)))
+          : steps;
+  const std::int64_t checkpoint_every =
+      c.checkpoint.interval > 0
+          ? std::max<std::int64_t>(1, std::llround(c.checkpoint.interval / dt))
+          : 0;
+  const std::int64_t log_every = std::max<std::int64_t>(1, steps / 20);
+  const mesh::BoundingBox& box = setup.mesh.bounding_box();
+  if (resuming && state.run_step >= until_step) {
+    throw InputError(fmt::format(
+        "{}: the checkpoint is at {:.6g} s of the run phase, {}: nothing to resume",
+        options.restart.string(), static_cast<double>(state.run_step) * dt,
+        until_step == steps ? fmt::format("the end (run.end_time = {:g} s)", c.run.end_time)
+                            : fmt::format("past --until {:g} s", options.until)));
   }
 
-  const auto steps = static_cast<std::int64_t>(std::llround(c.run.end_time / c.dem.time_step));
-  const std::int64_t log_every = std::max<std::int64_t>(1, steps / 20);
+  const auto capture = [&]() {
+    state.snapshot_count = snapshots.count();
+    state.next_snapshot_time = snapshots.next();
+    return SavedState{solver.particles(),
+                      {solver.time(), solver.step_count(), c.name, case_text},
+                      io::resume_extras(solver),
+                      state};
+  };
+  std::int64_t last_checkpoint_step = resuming ? solver.step_count() : -1;
+  const auto save = [&](const SavedState& s) {
+    const fs::path path = io::checkpoint_path(out, s.info.step);
+    io::write_checkpoint(path, s.particles, s.info, s.extras, s.state);
+    io::prune_checkpoints(out, c.checkpoint.keep);
+    last_checkpoint_step = s.info.step;
+    return path;
+  };
+  // A failed run: its last good state becomes the newest checkpoint, and the message says so.
+  std::optional<SavedState> last_good;
+  const auto fail = [&](const std::string& what) {
+    std::string where;
+    // Into run.log only: the command line prints the message on stderr.
+    log->sinks().front()->set_level(spdlog::level::off);
+    if (last_good) {
+      fs::path path;
+      try {
+        path = last_good->info.step > last_checkpoint_step
+                   ? save(*last_good)
+                   : io::checkpoint_path(out, last_checkpoint_step);
+      } catch (const std::exception& e) {
+        const std::string why = e.what();
+        log->error("run failed: {}; the last good state could not be written: {}", what, why);
+        throw RunError(what + "; the last good state could not be written: " + why);
+      }
+      where = fmt::format(
+          "; the last good state (t = {:.6g} s, step {}) is in {}, to inspect or to resume with "
+          "changed settings in a new run",
+          last_good->info.time, last_good->info.step, path.string());
+    }
+    log->error("run failed: {}{}", what, where);
+    throw RunError(what + where);
+  };
+
+  const bool on_terminal = ::isatty(STDERR_FILENO) == 1;
+  const double progress_every = on_terminal ? 0.5 : 10.0;  // wall seconds
+  double last_progress = 0;
+  const std::int64_t first_step = state.run_step;
   Stopwatch run_clock;
-  for (std::int64_t k = 1; k <= steps; ++k) {
-    solver.step();
+  const auto progress = [&](std::int64_t k) {
+    const double now = run_clock.seconds();
+    if (now - last_progress < progress_every) return;
+    last_progress = now;
+    const double done = static_cast<double>(k - first_step);
+    const double per_step = done > 0 ? now / done : 0;
+    const double left = per_step * static_cast<double>(until_step - k);
+    const std::string line = fmt::format(
+        "t = {:.4f} s of {:g} s ({:.1f}%), wall {}, left {}, {:.3g} particle-steps/s, {:.3g} "
+        "steps/s",
+        static_cast<double>(k) * dt, c.run.end_time,
+        steps > 0 ? 100.0 * static_cast<double>(k) / static_cast<double>(steps) : 100.0,
+        clock_text(wall_clock.seconds()), clock_text(left),
+        now > 0 ? done * static_cast<double>(solver.particles().size()) / now : 0.0,
+        now > 0 ? done / now : 0.0);
+    if (on_terminal) {
+      std::fprintf(stderr, "\r\033[K%s", line.c_str());
+      std::fflush(stderr);
+    } else {
+      log->info("progress: {}", line);
+    }
+  };
+  const auto clear_progress = [&]() {
+    if (on_terminal) std::fputs("\r\033[K", stderr);
+  };
+
+  if (const auto problem = particle_problem(solver, box, c.run.max_speed)) fail(*problem);
+  last_good = capture();
+  int exit_code = 0;
+  for (std::int64_t k = state.run_step + 1; k <= until_step; ++k) {
+    try {
+      solver.step();
+    } catch (const RunError& e) {
+      clear_progress();
+      fail(e.what());
+    }
+    state.run_step = k;
     snapshots.maybe_write(solver);
+    const Request request = control.poll(k % control_files_every == 0);
+    const bool scheduled = checkpoint_every > 0 && k % checkpoint_every == 0;
+    const bool last = k == until_step;
+    const bool checkpoint = scheduled || last || request != Request::none;
+    if (checkpoint || k % health_every == 0) {
+      if (const auto problem = particle_problem(solver, box, c.run.max_speed)) {
+        clear_progress();
+        fail(*problem);
+      }
+      if (checkpoint || k % good_state_every == 0) last_good = capture();
+    }
+    if (checkpoint) {
+      const fs::path path = save(*last_good);
+      // The lists are rebuilt at the next step, as a run resumed from this checkpoint does.
+      solver.particles_changed();
+      if (request != Request::none) {
+        clear_progress();
+        log->info("{}: checkpoint {} at t = {:.6g} s (step {})",
+                  request == Request::stop ? "stop requested" : "save-state requested",
+                  path.string(), solver.time(), solver.step_count());
+      }
+      if ((request == Request::stop && k < steps) || (last && until_step < steps)) {
+        clear_progress();
+        log->info(
+            "stopped at t = {:.6g} s (step {}, run phase {:.6g} of {:g} s); go on with "
+            "`ember resume {}` (exit code {})",
+            solver.time(), solver.step_count(), static_cast<double>(k) * dt, c.run.end_time,
+            out.string(), exit_stopped);
+        exit_code = exit_stopped;
+        break;
+      }
+    }
     if (k % log_every == 0) {
+      clear_progress();
       log->info("t = {:.4f} s ({:.0f}%), {} contacts, {} wall contacts", solver.time(),
                 100.0 * static_cast<double>(k) / static_cast<double>(steps),
                 solver.statistics().particle_contacts, solver.statistics().wall_contacts);
     }
+    progress(k);
   }
+  clear_progress();
+  if (exit_code == exit_stopped) return exit_code;
   const double run_seconds = run_clock.seconds();
   snapshots.write(solver);
 
   const double n = static_cast<double>(solver.particles().size());
-  const double total_steps = static_cast<double>(solver.step_count());
-  const double rate = steps > 0 ? n * static_cast<double>(steps) / run_seconds : 0.0;
+  const double done_steps = static_cast<double>(until_step - first_step);
+  const double rate = done_steps > 0 ? n * done_steps / run_seconds : 0.0;
   std::string walls_json;
   for (std::size_t w = 0; w < setup.walls.walls.size(); ++w) {
     walls_json += fmt::format("{}    \"{}\": {:.9g}", w ? ",\n" : "", setup.walls.walls[w].name,
                               solver.wall_heat_rate(w));
   }
-  write_file_atomically(options.output / "summary.json", [&](std::ostream& out) {
-    out << fmt::format(
+  write_file_atomically(out / "summary.json", [&](std::ostream& o) {
+    o << fmt::format(
         "{{\n  \"case\": \"{}\",\n  \"particles\": {},\n  \"time\": {:.9g},\n  \"dem_steps\": {},\n"
         "  \"settle_time\": {:.9g},\n  \"settle_mean_kinetic_energy\": {:.9g},\n"
         "  \"wall_seconds\": {:.6g},\n  \"threads\": {},\n"
         "  \"particle_steps_per_second\": {:.6g},\n  \"neighbour_rebuilds\": {},\n"
+        "  \"resumed\": {},\n"
         "  \"wall_heat_rate_into_particles_W\": {{\n{}\n  }}\n}}\n",
-        c.name, solver.particles().size(), solver.time(), solver.step_count(), settle_time,
-        settle_energy, wall_clock.seconds(), omp_get_max_threads(), rate,
-        solver.statistics().rebuilds, walls_json);
+        c.name, solver.particles().size(), solver.time(), solver.step_count(), state.settle_time,
+        state.settle_mean_kinetic_energy, wall_clock.seconds(), omp_get_max_threads(), rate,
+        solver.statistics().rebuilds, resuming ? "true" : "false", walls_json);
   });
   log->info(
       "done: t = {:.4f} s, {} steps in {:.1f} s; {:.3g} particle-steps/s over the run "
       "phase; {} snapshots",
-      solver.time(), total_steps, wall_clock.seconds(), rate, snapshots.count());
+      solver.time(), solver.step_count(), wall_clock.seconds(), rate, snapshots.count());
   return 0;
 }
 

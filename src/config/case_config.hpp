@@ -67,7 +67,13 @@ struct RestartConfig {
 };
 
 struct RunConfig {
-  double end_time = 0;  // simulated time after filling [s]
+  double end_time = 0;     // simulated time after filling [s]
+  double max_speed = 100;  // a particle faster than this stops the run [m/s]
+};
+
+struct CheckpointConfig {
+  double interval = 0;    // simulated time between checkpoints [s]; 0: none on a schedule
+  std::int64_t keep = 3;  // newest checkpoints kept in the output folder
 };
 
 struct OutputConfig {
@@ -88,6 +94,7 @@ struct CaseConfig {
   RestartConfig restart;
   RunConfig run;
   OutputConfig output;
+  CheckpointConfig checkpoint;
 };
 
 // Reads, checks against the schema and returns the case. Throws ember::InputError with a message

@@ -292,6 +292,14 @@ std::vector<KeySpec> build_case_schema() {
        .range = at_least(0),
        .default_value = 0.0,
        .bind = member(&CaseConfig::run, &RunConfig::end_time)},
+      {.path = "run.max_speed",
+       .type = K::number,
+       .presence = P::defaulted,
+       .description = "a particle faster than this (or with a non-finite velocity) stops the "
+                      "run [m/s]",
+       .range = greater_than(0),
+       .default_value = 100.0,
+       .bind = member(&CaseConfig::run, &RunConfig::max_speed)},
 
       {.path = "output",
        .type = K::map,
@@ -305,6 +313,26 @@ std::vector<KeySpec> build_case_schema() {
        .range = at_least(0),
        .default_value = 0.0,
        .bind = member(&CaseConfig::output, &OutputConfig::particles_interval)},
+
+      {.path = "checkpoint",
+       .type = K::map,
+       .presence = P::defaulted,
+       .description = "checkpoints of the run phase, to resume it (docs/run-control.md)",
+       .bind = group()},
+      {.path = "checkpoint.interval",
+       .type = K::number,
+       .presence = P::defaulted,
+       .description = "simulated time between checkpoints; 0 writes none on a schedule [s]",
+       .range = at_least(0),
+       .default_value = 0.0,
+       .bind = member(&CaseConfig::checkpoint, &CheckpointConfig::interval)},
+      {.path = "checkpoint.keep",
+       .type = K::integer,
+       .presence = P::defaulted,
+       .description = "newest checkpoints kept in the output folder (older ones are deleted) [-]",
+       .range = at_least(1),
+       .default_value = std::int64_t{3},
+       .bind = member(&CaseConfig::checkpoint, &CheckpointConfig::keep)},
   };
 }
 

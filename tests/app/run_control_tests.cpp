@@ -1,0 +1,476 @@
+// Run control end to end (docs/run-control.md): checkpoints on a schedule, a run stopped and
+// resumed bit for bit like the uninterrupted one (1 and 2 threads), mismatched checkpoints
+// refused, save-state and stop by signal and by control file, and failures (a too fast
+// particle, a non-finite state, a particle leaving the domain) stopping with a message, exit
+// code 3 and a loadable last checkpoint. Beds are written by the tests (restart.read) so that
+// no test waits for a fill.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <utility>
+
+#include "core/error.hpp"
+#include "dem/insertion.hpp"
+#include "io/checkpoint.hpp"
+#include "io/pvd_series.hpp"
+#include "io/restart.hpp"
+
+extern char** environ;
+
+namespace ember::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path test_folder() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path dir = fs::temp_directory_path() / (std::string("ember_run_control_") +
+                                                    info->test_suite_name() + "_" + info->name());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// `count` glass beads of 1 mm on a lattice from the floor of the quick case's bed up, around
+// its tube, with small deterministic velocities; `velocity(i)` may override particle i's.
+template <typename Velocity>
+void write_bed(const fs::path& file, int count, Velocity velocity, double spacing = 1.0e-3) {
+  const double r = 5e-4, m = dem::sphere_mass(r, 2600);
+  dem::ParticleStore2 p;
+  int i = 0;
+  for (int row = 0; i < count; ++row) {
+    for (int col = 0; i < count; ++col) {
+      const double x = 6e-4 + col * spacing, y = 6e-4 + row * spacing;
+      if (x > 0.06 - 6e-4) break;
+      if (std::hypot(x - 0.03, y - 0.035) < 6e-3 + r + 2e-4) continue;
+      p.add(i + 1, Vec2{{x, y}}, r, m, dem::sphere_inertia(m, r), 800 * m, 273.0);
+      p.v[0][i] = 0.05 * std::sin(1.3 * i);
+      p.v[1][i] = 0.05 * std::cos(0.7 * i);
+      velocity(p, static_cast<std::size_t>(i));
+      ++i;
+    }
+  }
+  io::write_restart(file, p, io::RestartInfo{0.0, 0, "bed", ""});
+}
+void write_bed(const fs::path& file, int count) {
+  write_bed(file, count, [](dem::ParticleStore2&, std::size_t) {});
+}
+
+// A case beside the quick case's mesh that starts from dir/bed.h5; `extra` is appended.
+fs::path write_case(const fs::path& dir, const std::string& name, double end_time,
+                    const std::string& extra = "",
+                    const std::string& walls =
+                        "[{patch: inlet}, {patch: walls}, {patch: outlet}, "
+                        "{patch: tube, thermal: fixed, temperature: 373.0}]",
+                    const std::string& run_extra = "") {
+  fs::copy_file(fs::path(EMBER_SOURCE_DIR) / "cases/quick/bed_with_tube.geo",
+                dir / "bed_with_tube.geo", fs::copy_options::overwrite_existing);
+  const fs::path file = dir / (name + ".yaml");
+  std::ofstream(file) << "name: " << name << "\n"
+                      << "mesh: {file: bed_with_tube.geo}\n"
+                      << "walls: " << walls << "\n"
+                      << "particles: {diameter: 1.0e-3, density: 2600, conductivity: 0.77,\n"
+                         "            heat_capacity: 800, initial_temperature: 273}\n"
+                      << "contact: {normal_stiffness: 1.0e4, restitution: 0.9, "
+                         "sliding_friction: 0.3, rolling_friction: 5.0e-5}\n"
+                      << "dem: {time_step: 5.0e-6}\n"
+                      << "restart: {read: bed.h5}\n"
+                      << "run: {end_time: " << end_time << run_extra << "}\n"
+                      << extra;
+  return file;
+}
+
+struct Result {
+  int code = -1;
+  std::string output;
+};
+
+std::string fmt_log_name() { return "ember_run_control_" + std::to_string(::getpid()) + ".log"; }
+
+// Runs `ember args` through the shell, output (stdout and stderr) captured.
+Result ember(const std::string& args, const std::string& env = "") {
+  const fs::path log = fs::temp_directory_path() / fmt_log_name();
+  const std::string cmd =
+      env + " " + std::string(EMBER_EXECUTABLE) + " " + args + " > " + log.string() + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.output = read_text(log);
+  return r;
+}
+
+// An ember process in the background, its output in `log`; killed if the test ends first.
+struct Child {
+  pid_t pid = -1;
+  fs::path log;
+  Child() = default;
+  Child(Child&& o) noexcept : pid(std::exchange(o.pid, -1)), log(std::move(o.log)) {}
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+  Child& operator=(Child&&) = delete;
+  ~Child() {
+    if (pid > 0) {
+      kill(pid, SIGKILL);
+      waitpid(pid, nullptr, 0);
+    }
+  }
+  int wait_code() {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    pid = -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+};
+Child spawn(const std::string& args, const fs::path& log) {
+  const std::string cmd =
+      "exec " + std::string(EMBER_EXECUTABLE) + " " + args + " > " + log.string() + " 2>&1";
+  Child c;
+  c.log = log;
+  const char* argv[] = {"/bin/sh", "-c", cmd.c_str(), nullptr};
+  EXPECT_EQ(posix_spawn(&c.pid, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ), 0);
+  return c;
+}
+
+// Waits up to 20 s for `ready`.
+template <typename Ready>
+bool wait_for(Ready ready) {
+  for (int k = 0; k < 2000; ++k) {
+    if (ready()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+// The step of the newest checkpoint, from its name (checkpoint_<step>.h5): the file may be
+// pruned by the running process before it could be read.
+std::int64_t newest_step(const fs::path& dir) {
+  const auto all = io::list_checkpoints(dir);
+  return all.empty() ? -1 : std::stoll(all.back().stem().string().substr(11));
+}
+
+void expect_same_state(const io::CheckpointData& a, const io::CheckpointData& b) {
+  const auto& p = a.restart.particles;
+  const auto& q = b.restart.particles;
+  EXPECT_EQ(a.restart.info.step, b.restart.info.step);
+  EXPECT_EQ(a.restart.info.time, b.restart.info.time);
+  EXPECT_EQ(p.id, q.id);
+  EXPECT_EQ(p.x[0], q.x[0]);
+  EXPECT_EQ(p.x[1], q.x[1]);
+  EXPECT_EQ(p.v[0], q.v[0]);
+  EXPECT_EQ(p.v[1], q.v[1]);
+  EXPECT_EQ(p.omega, q.omega);
+  EXPECT_EQ(p.temperature, q.temperature);
+  EXPECT_EQ(a.restart.extras, b.restart.extras);  // contacts, loads, run control
+  EXPECT_EQ(a.state, b.state);
+}
+
+// 0 to T in one go, and 0 to T/2 (--until), stopped, then resumed to T: the final checkpoints
+// are equal bit for bit, and the .pvd series lists the same snapshots (none twice, none lost).
+void check_bit_identical_resume(int threads) {
+  const fs::path dir = test_folder();
+  write_bed(dir / "bed.h5", 2100);  // above the 2,048 items from which loops run threaded
+  const fs::path c = write_case(dir, "resume", 0.03,
+                                "output: {particles_interval: 0.0021}\n"
+                                "checkpoint: {interval: 0.005, keep: 2}\n");
+  const std::string t = " --threads " + std::to_string(threads);
+  const Result full = ember("run " + c.string() + " -o " + (dir / "full").string() + t);
+  ASSERT_EQ(full.code, 0) << full.output;
+  EXPECT_NE(full.output.find("(" + std::to_string(threads) + " threads)"), std::string::npos)
+      << full.output;
+  const Result half =
+      ember("run " + c.string() + " -o " + (dir / "split").string() + " --until 0.015" + t);
+  ASSERT_EQ(half.code, 4) << half.output;
+  EXPECT_NE(half.output.find("ember resume"), std::string::npos) << half.output;
+  EXPECT_EQ(newest_step(dir / "split"), 3000);
+  const Result rest = ember("resume " + (dir / "split").string() + t);
+  ASSERT_EQ(rest.code, 0) << rest.output;
+  EXPECT_NE(rest.output.find("(" + std::to_string(threads) + " threads)"), std::string::npos)
+      << rest.output;
+
+  const auto a = io::list_checkpoints(dir / "full");
+  const auto b = io::list_checkpoints(dir / "split");
+  ASSERT_EQ(a.size(), 2U);  // checkpoint.keep
+  ASSERT_EQ(b.size(), 2U);
+  EXPECT_EQ(a.back().filename(), "checkpoint_0000006000.h5");
+  EXPECT_EQ(b.back().filename(), "checkpoint_0000006000.h5");
+  expect_same_state(io::read_checkpoint(a.back()), io::read_checkpoint(b.back()));
+
+  const auto pa = io::PvdSeries::resume(dir / "full/particles.pvd").entries();
+  const auto pb = io::PvdSeries::resume(dir / "split/particles.pvd").entries();
+  ASSERT_EQ(pa.size(), pb.size());
+  for (std::size_t k = 0; k < pa.size(); ++k) {
+    EXPECT_EQ(pa[k].time, pb[k].time) << k;
+    EXPECT_EQ(pa[k].file, pb[k].file) << k;
+    EXPECT_EQ(read_text(dir / "full" / pa[k].file), read_text(dir / "split" / pb[k].file)) << k;
+  }
+  EXPECT_EQ(pa.size(), 16U);  // t = 0, 0.0021, ..., 0.0294 and the final one at 0.03
+
+  // Going back to an earlier checkpoint of the finished run: the snapshots and the checkpoint
+  // after it are dropped, and the run ends as before, bit for bit, with the same series.
+  if (threads == 1) {
+    const io::CheckpointData end = io::read_checkpoint(a.back());
+    const Result again = ember("run " + c.string() + " --restart " + a.front().string() + " -o " +
+                               (dir / "full").string() + t);
+    ASSERT_EQ(again.code, 0) << again.output;
+    EXPECT_NE(again.output.find("removing " + a.back().string()), std::string::npos)
+        << again.output;
+    expect_same_state(io::read_checkpoint(a.back()), end);
+    const auto pc = io::PvdSeries::resume(dir / "full/particles.pvd").entries();
+    ASSERT_EQ(pc.size(), pa.size());
+    for (std::size_t k = 0; k < pa.size(); ++k) EXPECT_EQ(pc[k].time, pa[k].time) << k;
+  }
+}
+
+TEST(RunControl, ResumeIsBitIdenticalOneThread) { check_bit_identical_resume(1); }
+TEST(RunControl, ResumeIsBitIdenticalTwoThreads) { check_bit_identical_resume(2); }
+
+// A checkpoint of another case, of another version of the same case, or damaged is refused
+// with exit code 2 and a message that says why; the folder's run is left as it was.
+TEST(RunControl, MismatchedCheckpointsAreRefused) {
+  const fs::path dir = test_folder();
+  write_bed(dir / "bed.h5", 200);
+  const fs::path c = write_case(dir, "first", 0.002);
+  ASSERT_EQ(ember("run " + c.string() + " -o " + (dir / "a").string()).code, 0);
+  const fs::path ck = dir / "a/checkpoint_0000000400.h5";
+  ASSERT_TRUE(fs::exists(ck));
+
+  const fs::path other = write_case(dir, "second", 0.002);
+  Result r =
+      ember("run " + other.string() + " --restart " + ck.string() + " -o " + (dir / "b").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("checkpoint of case 'first', not of case 'second'"), std::string::npos)
+      << r.output;
+
+  const fs::path changed = write_case(dir, "first", 0.004);
+  r = ember("run " + changed.string() + " --restart " + ck.string() + " -o " +
+            (dir / "c").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("checkpoint written from another version of case 'first'"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("end_time"), std::string::npos) << r.output;
+
+  const fs::path truncated = dir / "truncated.h5";
+  const std::string bytes = read_text(ck);
+  std::ofstream(truncated, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  r = ember("run " + c.string() + " --restart " + truncated.string() + " -o " +
+            (dir / "d").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("not a readable ember restart file"), std::string::npos) << r.output;
+
+  r = ember("run " + c.string() + " --restart " + (dir / "bed.h5").string() + " -o " +
+            (dir / "e").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("not an ember checkpoint"), std::string::npos) << r.output;
+
+  r = ember("resume " + dir.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("holds no checkpoint"), std::string::npos) << r.output;
+
+  r = ember("resume " + (dir / "a").string());  // already at its end
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("nothing to resume"), std::string::npos) << r.output;
+}
+
+// A long run on a small bed, for the requests from outside.
+fs::path long_case(const fs::path& dir) {
+  write_bed(dir / "bed.h5", 300);
+  return write_case(dir, "long", 100.0, "checkpoint: {interval: 0.0025, keep: 50}\n");
+}
+
+// SIGUSR1 writes a checkpoint off the schedule and the run goes on; SIGINT writes one and exits
+// with 4; the checkpoint resumes.
+TEST(RunControl, SaveStateAndStopBySignal) {
+  const fs::path dir = test_folder();
+  const fs::path c = long_case(dir);
+  const fs::path out = dir / "run";
+  Child run = spawn("run " + c.string() + " -o " + out.string(), dir / "run.out");
+  ASSERT_TRUE(wait_for([&] { return newest_step(out) >= 500; }));
+  kill(run.pid, SIGUSR1);
+  ASSERT_TRUE(wait_for([&] {
+    return read_text(run.log).find("save-state requested: checkpoint") != std::string::npos;
+  }));
+  kill(run.pid, SIGINT);
+  EXPECT_EQ(run.wait_code(), 4);
+  const std::string text = read_text(run.log);
+  EXPECT_NE(text.find("save-state requested: checkpoint"), std::string::npos) << text;
+  EXPECT_NE(text.find("stop requested: checkpoint"), std::string::npos) << text;
+  const std::int64_t stopped = newest_step(out);
+  ASSERT_GT(stopped, 500);
+
+  const Result r = ember("resume " + out.string() + " --until " +
+                         std::to_string((static_cast<double>(stopped) + 200) * 5e-6));
+  EXPECT_EQ(r.code, 4) << r.output;
+  EXPECT_NE(r.output.find("resumed from"), std::string::npos) << r.output;
+  EXPECT_EQ(newest_step(out), stopped + 200);
+}
+
+// The same by control files: `save_state` (removed once seen) and `stop`.
+TEST(RunControl, SaveStateAndStopByControlFile) {
+  const fs::path dir = test_folder();
+  const fs::path c = long_case(dir);
+  const fs::path out = dir / "run";
+  Child run = spawn("run " + c.string() + " -o " + out.string(), dir / "run.out");
+  ASSERT_TRUE(wait_for([&] { return newest_step(out) >= 500; }));
+  std::ofstream(out / "save_state").close();
+  ASSERT_TRUE(wait_for([&] { return !fs::exists(out / "save_state"); }));
+  std::ofstream(out / "stop").close();
+  EXPECT_EQ(run.wait_code(), 4);
+  EXPECT_FALSE(fs::exists(out / "stop"));
+  const std::string text = read_text(run.log);
+  EXPECT_NE(text.find("save-state requested: checkpoint"), std::string::npos) << text;
+  EXPECT_NE(text.find("stop requested: checkpoint"), std::string::npos) << text;
+  const std::int64_t stopped = newest_step(out);
+  EXPECT_EQ(stopped % 200, 0);  // control files are looked for every 200 steps
+  const Result r = ember("resume " + out.string() + " --until " +
+                         std::to_string((static_cast<double>(stopped) + 100) * 5e-6));
+  EXPECT_EQ(r.code, 4) << r.output;
+}
+
+// A stop while the bed is being filled exits with 4 and says that there is no checkpoint.
+TEST(RunControl, StopWhileFillingSaysThereIsNoCheckpoint) {
+  const fs::path dir = test_folder();
+  const fs::path c = write_case(dir, "filling", 1.0);
+  std::string text = read_text(c);
+  const std::string from = "restart: {read: bed.h5}";
+  text.replace(text.find(from), from.size(),
+               "fill: {count: 300, region: {min: [0.001, 0.1], max: [0.059, 0.19]}, "
+               "settle_kinetic_energy: 1.0e-30, max_time: 100.0}");
+  std::ofstream(c) << text;
+  const fs::path out = dir / "run";
+  Child run = spawn("run " + c.string() + " -o " + out.string(), dir / "run.out");
+  ASSERT_TRUE(wait_for([&] { return read_text(run.log).find("settling:") != std::string::npos; }));
+  std::ofstream(out / "stop").close();
+  EXPECT_EQ(run.wait_code(), 4);
+  EXPECT_NE(read_text(run.log).find("stopped while filling"), std::string::npos)
+      << read_text(run.log);
+  EXPECT_TRUE(io::list_checkpoints(out).empty());
+}
+
+// A second stop signal aborts at once (exit code 130) without a checkpoint.
+TEST(RunControl, SecondInterruptAborts) {
+  const fs::path dir = test_folder();
+  const fs::path c = long_case(dir);
+  const fs::path out = dir / "run";
+  Child run = spawn("run " + c.string() + " -o " + out.string(), dir / "run.out");
+  ASSERT_TRUE(wait_for([&] { return newest_step(out) >= 500; }));
+  // Two different signals: two of the same kind sent before the process runs would be merged
+  // into one by the kernel.
+  kill(run.pid, SIGTERM);
+  kill(run.pid, SIGINT);
+  EXPECT_EQ(run.wait_code(), 130);
+  EXPECT_NE(read_text(run.log).find("second stop signal, aborting"), std::string::npos);
+}
+
+// SIGKILL at any moment (here while checkpoints are written every 20 steps, so most likely in
+// the middle of one) leaves every listed checkpoint whole; the resumed run drops the snapshots
+// written after the checkpoint it resumes from and the series has each snapshot once.
+TEST(RunControl, KilledRunResumesFromWholeCheckpointsWithoutDuplicateRows) {
+  const fs::path dir = test_folder();
+  write_bed(dir / "bed.h5", 300);
+  const fs::path c = write_case(dir, "killed", 100.0,
+                                "output: {particles_interval: 0.001}\n"
+                                "checkpoint: {interval: 1.0e-4, keep: 5}\n");
+  const fs::path out = dir / "run";
+  Child run = spawn("run " + c.string() + " -o " + out.string(), dir / "run.out");
+  ASSERT_TRUE(wait_for([&] { return fs::exists(out / "particles/particles_000012.vtp"); }));
+  kill(run.pid, SIGKILL);
+  (void)run.wait_code();
+  const auto all = io::list_checkpoints(out);
+  ASSERT_FALSE(all.empty());
+  for (const auto& p : all) EXPECT_NO_THROW((void)io::read_checkpoint(p)) << p;
+
+  const std::int64_t from = newest_step(out);
+  const double until = (static_cast<double>(from) + 1000) * 5e-6;
+  const Result r = ember("resume " + out.string() + " --until " + std::to_string(until));
+  ASSERT_EQ(r.code, 4) << r.output;
+  const auto entries = io::PvdSeries::resume(out / "particles.pvd").entries();
+  const auto expected = static_cast<std::size_t>(std::floor(until / 0.001 + 1e-9)) + 1;
+  ASSERT_EQ(entries.size(), expected);
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    EXPECT_NEAR(entries[k].time, 0.001 * static_cast<double>(k), 1e-12) << k;
+    EXPECT_TRUE(fs::exists(out / entries[k].file)) << entries[k].file;
+  }
+}
+
+// A failed run: exit code 3, a message naming the particle, the time, the step and a likely
+// cause, and a last checkpoint (of a state before the failure) that loads.
+void expect_failure(const Result& r, const fs::path& out, const std::string& what) {
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("run failed: particle "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(what), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(step "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("likely cause"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("the last good state"), std::string::npos) << r.output;
+  const auto all = io::list_checkpoints(out);
+  ASSERT_FALSE(all.empty());
+  EXPECT_NE(r.output.find(all.back().string()), std::string::npos) << r.output;
+  EXPECT_NO_THROW((void)io::read_checkpoint(all.back()));
+}
+
+// Falling particles pass a low run.max_speed (0.5 m/s after about 0.05 s of fall).
+TEST(RunControl, TooFastParticleStopsTheRun) {
+  const fs::path dir = test_folder();
+  write_bed(dir / "bed.h5", 20, [](dem::ParticleStore2& p, std::size_t i) {
+    p.x[1][i] += 0.15;  // high above the floor
+    p.v[0][i] = p.v[1][i] = 0;
+  });
+  const fs::path c =
+      write_case(dir, "fast", 1.0, "", "[{patch: inlet}, {patch: walls}]", ", max_speed: 0.5");
+  const fs::path out = dir / "run";
+  const Result r = ember("run " + c.string() + " -o " + out.string());
+  expect_failure(r, out, "above run.max_speed = 0.5 m/s");
+  // The fall passes 0.5 m/s at t = 0.051 s: the checks every 100 steps see it by t = 0.0515 s.
+  const auto last = io::read_checkpoint(io::list_checkpoints(out).back());
+  EXPECT_LT(last.restart.info.time, 0.0515);
+  EXPECT_GT(last.restart.info.time, 0.045);
+}
+
+// A non-finite velocity in the initial state.
+TEST(RunControl, NonFiniteStateStopsTheRun) {
+  const fs::path dir = test_folder();
+  write_bed(dir / "bed.h5", 20, [](dem::ParticleStore2& p, std::size_t i) {
+    if (i == 7) p.v[0][i] = std::numeric_limits<double>::quiet_NaN();
+  });
+  const fs::path c = write_case(dir, "nan", 0.01);
+  const Result r = ember("run " + c.string() + " -o " + (dir / "run").string());
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("particle 8 has a non-finite state at t = 0 s (step 0)"),
+            std::string::npos)
+      << r.output;
+}
+
+// Without the outlet among the walls, particles thrown upwards leave through the top.
+TEST(RunControl, EscapedParticleStopsTheRun) {
+  const fs::path dir = test_folder();
+  write_bed(dir / "bed.h5", 30, [](dem::ParticleStore2& p, std::size_t i) {
+    p.x[1][i] += 0.1;
+    p.v[1][i] = 4.0;
+  });
+  const fs::path c = write_case(dir, "escape", 1.0, "checkpoint: {interval: 0.01}\n",
+                                "[{patch: inlet}, {patch: walls}]");
+  const fs::path out = dir / "run";
+  const Result r = ember("run " + c.string() + " -o " + out.string());
+  expect_failure(r, out, "left the domain");
+}
+
+}  // namespace
+}  // namespace ember::app
