@@ -90,6 +90,18 @@ double tangential_slip(const FlowSolver& flow, int face, int cell) {
   return std::sqrt(dot(du, du));
 }
 
+// Wall shear stress per boundary face (zero off the walls): the wall face's effective viscosity
+// (the wall function's, in a turbulent flow) times the tangential slip over the wall distance.
+std::vector<double> shear_stress_at(const FlowSolver& flow, const std::vector<WallFace>& walls) {
+  const mesh::Mesh& m = flow.mesh();
+  std::vector<double> tau(m.n_boundary_faces(), 0.0);
+  for (const WallFace& w : walls) {
+    tau[w.face - m.n_internal_faces()] =
+        flow.effective_viscosity()[w.face] * tangential_slip(flow, w.face, w.cell) / w.y;
+  }
+  return tau;
+}
+
 void check_types(const mesh::Mesh& m, const std::vector<TurbulenceBoundarySpec>& specs) {
   constexpr std::array<std::string_view, 4> kTypes{"inlet", "outlet", "symmetry", "wall"};
   for (const TurbulenceBoundarySpec* s : specs_by_patch(m, specs)) {
@@ -119,13 +131,7 @@ class Laminar final : public TurbulenceModel {
   const CellScalarField& epsilon() const override { return empty_; }
   void thermal_wall_diffusivity(double, double, std::span<double>) const override {}
   std::vector<double> wall_shear_stress(const FlowSolver& flow) const override {
-    const mesh::Mesh& m = flow.mesh();
-    std::vector<double> tau(m.n_boundary_faces(), 0.0);
-    for (const WallFace& w : walls_) {
-      tau[w.face - m.n_internal_faces()] =
-          flow.effective_viscosity()[w.face] * tangential_slip(flow, w.face, w.cell) / w.y;
-    }
-    return tau;
+    return shear_stress_at(flow, walls_);
   }
 
  private:
@@ -298,13 +304,7 @@ class KEpsilon final : public TurbulenceModel {
   }
 
   std::vector<double> wall_shear_stress(const FlowSolver& flow) const override {
-    const mesh::Mesh& m = flow.mesh();
-    std::vector<double> tau(m.n_boundary_faces(), 0.0);
-    for (const WallFace& w : walls_) {
-      tau[w.face - m.n_internal_faces()] =
-          flow.effective_viscosity()[w.face] * tangential_slip(flow, w.face, w.cell) / w.y;
-    }
-    return tau;
+    return shear_stress_at(flow, walls_);
   }
 
  private:
