@@ -38,3 +38,6 @@ run:
   end_time: 0.5
 output:
   particles_interval: 0.02
+checkpoint:
+  interval: 0.25                 # s of simulated time; ember resume continues from the newest
+  keep: 2
