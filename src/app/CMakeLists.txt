@@ -1,4 +1,4 @@
-add_library(ember_app case_setup.cpp run_case.cpp run_control.cpp bench_dem.cpp)
+add_library(ember_app case_setup.cpp mesh_report.cpp run_case.cpp run_control.cpp bench_dem.cpp)
 target_link_libraries(ember_app PUBLIC ember_config ember_mesh ember_dem ember_io
                       PRIVATE spdlog::spdlog fmt::fmt)
 

@@ -12,6 +12,7 @@
 
 #include "app/bench_dem.hpp"
 #include "app/case_setup.hpp"
+#include "app/mesh_report.hpp"
 #include "app/run_case.hpp"
 #include "config/schema.hpp"
 #include "core/error.hpp"
@@ -53,6 +54,11 @@ int run_cli(int argc, char** argv) {
 
   cli.add_subcommand("schema", "print every case-file key as a Markdown table");
 
+  std::filesystem::path mesh_vtu = "mesh.vtu";
+  auto* mesh_cmd = cli.add_subcommand("mesh", "the case's mesh: size, quality, and a .vtu file");
+  mesh_cmd->add_option("case", case_file, "case file (YAML)")->required();
+  mesh_cmd->add_option("-o,--output", mesh_vtu, "the .vtu to write")->capture_default_str();
+
   app::BenchDemOptions bench_options;
   auto* bench = cli.add_subcommand("bench", "benchmarks");
   bench->require_subcommand(1);
@@ -84,6 +90,7 @@ int run_cli(int argc, char** argv) {
       run_options.until = resume_until;
     }
     if (threads > 0) omp_set_num_threads(threads);
+    if (mesh_cmd->parsed()) return app::mesh_report(case_file, mesh_vtu, std::cout);
     if (cli.got_subcommand("schema")) {
       std::cout << config::schema_markdown();
       return 0;

@@ -9,32 +9,12 @@
 #include <vector>
 
 #include "core/atomic_file.hpp"
+#include "io/vtk_appended.hpp"
 
 namespace ember::io {
-namespace {
 
-// The raw appended block holds the arrays in memory order; the file says LittleEndian.
-static_assert(std::endian::native == std::endian::little,
-              "the .vtp writer stores native bytes and declares them little-endian");
-
-// One array of the appended block: its XML description and its bytes.
-struct AppendedArray {
-  std::string xml_attributes;  // everything of the <DataArray> tag except format and offset
-  const char* data = nullptr;
-  std::uint64_t bytes = 0;
-};
-
-template <typename T>
-AppendedArray appended(const std::string& vtk_type, const std::string& name, int components,
-                       const std::vector<T>& values) {
-  // FieldData arrays are not sized by the Piece, so they say how many tuples they hold.
-  return {
-      fmt::format(R"(type="{}" Name="{}" NumberOfComponents="{}" NumberOfTuples="{}")", vtk_type,
-                  name, components, values.size() / static_cast<std::size_t>(components)),
-      reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T)};
-}
-
-}  // namespace
+using vtk::appended;
+using vtk::AppendedArray;
 
 void write_particles_vtp(const std::filesystem::path& path, const dem::ParticleStore<2>& particles,
                          double time) {
@@ -69,48 +49,29 @@ void write_particles_vtp(const std::filesystem::path& path, const dem::ParticleS
                                  appended("Int64", "offsets", 1, offsets)};
 
   write_file_atomically(path, [&](std::ostream& out) {
-    // Offsets count from the byte after '_'; each array is a UInt64 byte count then its bytes.
-    std::uint64_t offset = 0;
-    std::vector<const AppendedArray*> order;
-    const auto tags = [&](const auto& arrays, const char* indent) {
-      std::string xml;
-      for (const auto& a : arrays) {
-        xml += fmt::format("{}<DataArray {} format=\"appended\" offset=\"{}\"/>\n", indent,
-                           a.xml_attributes, offset);
-        offset += sizeof(std::uint64_t) + a.bytes;
-        order.push_back(&a);
-      }
-      return xml;
-    };
+    vtk::AppendedBlock block;
     out << "<?xml version=\"1.0\"?>\n"
            "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
            "header_type=\"UInt64\">\n"
            "  <PolyData>\n"
            "    <FieldData>\n"
-        << tags(field_data, "      ") << "    </FieldData>\n"
+        << block.tags(field_data, "      ") << "    </FieldData>\n"
         << fmt::format(
                "    <Piece NumberOfPoints=\"{0}\" NumberOfVerts=\"{0}\" NumberOfLines=\"0\" "
                "NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n",
                n)
         << "      <PointData Scalars=\"temperature\" Vectors=\"velocity\">\n"
-        << tags(point_data, "        ")
+        << block.tags(point_data, "        ")
         << "      </PointData>\n"
            "      <Points>\n"
-        << tags(point_array, "        ")
+        << block.tags(point_array, "        ")
         << "      </Points>\n"
            "      <Verts>\n"
-        << tags(verts, "        ")
+        << block.tags(verts, "        ")
         << "      </Verts>\n"
            "    </Piece>\n"
-           "  </PolyData>\n"
-           "  <AppendedData encoding=\"raw\">\n"
-           "   _";
-    for (const AppendedArray* a : order) {
-      out.write(reinterpret_cast<const char*>(&a->bytes), sizeof(a->bytes));
-      out.write(a->data, static_cast<std::streamsize>(a->bytes));
-    }
-    out << "\n  </AppendedData>\n"
-           "</VTKFile>\n";
+           "  </PolyData>\n";
+    block.write(out);
   });
 }
 

@@ -114,5 +114,22 @@ TEST(CaseCheck, CommandLineExitCodes) {
   EXPECT_FALSE(fs::exists(out)) << "a bad case must stop before any work";
 }
 
+// `ember mesh`: the quick bed's mesh (3,408 Gmsh triangles, docs/mesh.md), its quality figures
+// and a .vtu.
+TEST(CaseCheck, MeshCommandReportsAndWritesVtu) {
+  const fs::path vtu = fs::temp_directory_path() / "ember_mesh_command.vtu";
+  fs::remove(vtu);
+  const Result r =
+      run_ember("mesh " + (fs::path(EMBER_SOURCE_DIR) / "cases/quick/case.yaml").string() + " -o " +
+                vtu.string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("cells: 3408 (3408 triangles, 0 quadrilaterals, 0 other)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("non-orthogonality: max"), std::string::npos);
+  EXPECT_NE(r.output.find("patch tube: 40 faces"), std::string::npos);
+  EXPECT_TRUE(fs::exists(vtu));
+}
+
 }  // namespace
 }  // namespace ember::app

@@ -1,1 +1,2 @@
-ember_test(test_mesh SOURCES test_mesh_builder.cpp test_gmsh_reader.cpp LIBS ember_mesh)
+ember_test(test_mesh SOURCES test_mesh_builder.cpp test_gmsh_reader.cpp test_mesh_quality.cpp
+           LIBS ember_mesh)
