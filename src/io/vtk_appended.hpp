@@ -46,6 +46,23 @@ class AppendedBlock {
     }
     return xml;
   }
+  // The file's opening: the XML prolog, <VTKFile>, the dataset element and its FieldData.
+  template <typename Arrays>
+  std::string begin(const char* dataset, const Arrays& field_data) {
+    return fmt::format(
+               "<?xml version=\"1.0\"?>\n"
+               "<VTKFile type=\"{0}\" version=\"1.0\" byte_order=\"LittleEndian\" "
+               "header_type=\"UInt64\">\n"
+               "  <{0}>\n"
+               "    <FieldData>\n",
+               dataset) +
+           tags(field_data, "      ") + "    </FieldData>\n";
+  }
+  // Closes the dataset element and writes the appended block.
+  void end(std::ostream& out, const char* dataset) const {
+    out << "  </" << dataset << ">\n";
+    write(out);
+  }
   void write(std::ostream& out) const {
     out << "  <AppendedData encoding=\"raw\">\n   _";
     for (const AppendedArray* a : order_) {

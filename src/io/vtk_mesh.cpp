@@ -34,12 +34,7 @@ void write_mesh_vtu(const std::filesystem::path& path, const mesh::Mesh& mesh,
                                       vtk::appended("UInt8", "types", 1, types)};
   write_file_atomically(path, [&](std::ostream& out) {
     vtk::AppendedBlock block;
-    out << "<?xml version=\"1.0\"?>\n"
-           "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
-           "header_type=\"UInt64\">\n"
-           "  <UnstructuredGrid>\n"
-           "    <FieldData>\n"
-        << block.tags(field_data, "      ") << "    </FieldData>\n"
+    out << block.begin("UnstructuredGrid", field_data)
         << fmt::format("    <Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n",
                        mesh.points.size(), mesh.n_cells())
         << "      <CellData>\n"
@@ -51,9 +46,8 @@ void write_mesh_vtu(const std::filesystem::path& path, const mesh::Mesh& mesh,
            "      <Cells>\n"
         << block.tags(cells, "        ")
         << "      </Cells>\n"
-           "    </Piece>\n"
-           "  </UnstructuredGrid>\n";
-    block.write(out);
+           "    </Piece>\n";
+    block.end(out, "UnstructuredGrid");
   });
 }
 

@@ -50,12 +50,7 @@ void write_particles_vtp(const std::filesystem::path& path, const dem::ParticleS
 
   write_file_atomically(path, [&](std::ostream& out) {
     vtk::AppendedBlock block;
-    out << "<?xml version=\"1.0\"?>\n"
-           "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
-           "header_type=\"UInt64\">\n"
-           "  <PolyData>\n"
-           "    <FieldData>\n"
-        << block.tags(field_data, "      ") << "    </FieldData>\n"
+    out << block.begin("PolyData", field_data)
         << fmt::format(
                "    <Piece NumberOfPoints=\"{0}\" NumberOfVerts=\"{0}\" NumberOfLines=\"0\" "
                "NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n",
@@ -69,9 +64,8 @@ void write_particles_vtp(const std::filesystem::path& path, const dem::ParticleS
            "      <Verts>\n"
         << block.tags(verts, "        ")
         << "      </Verts>\n"
-           "    </Piece>\n"
-           "  </PolyData>\n";
-    block.write(out);
+           "    </Piece>\n";
+    block.end(out, "PolyData");
   });
 }
 
