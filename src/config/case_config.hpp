@@ -78,6 +78,59 @@ struct CheckpointConfig {
 
 struct OutputConfig {
   double particles_interval = 0;  // [s] between particle snapshots; 0 writes none
+  double gas_interval = 0;        // [s] between gas-field snapshots; 0 writes none
+};
+
+// A gas boundary condition on one mesh patch. The flow, turbulence and energy conditions follow
+// from the type (docs/coupling.md): velocity_inlet (fixed velocity, k and epsilon from the
+// intensity and length scale, fixed temperature), pressure_outlet (fixed pressure, zero
+// gradient for the rest), wall (no slip, wall functions; adiabatic, or at `temperature`), slip
+// (symmetry plane, adiabatic).
+struct GasBoundaryConfig {
+  std::string patch;
+  std::string type;
+  Vec2 velocity{};          // velocity_inlet [m/s]
+  double pressure = 0;      // pressure_outlet [Pa]
+  double temperature = 0;   // [K]; velocity_inlet, or a wall kept at it (0: adiabatic)
+  double intensity = 0.05;  // velocity_inlet: turbulence intensity [-]
+  double length_scale = 0;  // velocity_inlet: turbulence length scale [m]
+};
+
+// The gas phase (Eqs. 18-23): air by default (DESIGN.md, Table 1 of the paper).
+struct GasConfig {
+  double density = 1.225;             // rho_f [kg/m3]
+  double viscosity = 1.72e-5;         // mu [Pa s]
+  double conductivity = 0.0242;       // k_f [W/m/K]
+  double heat_capacity = 1006;        // c_f [J/kg/K]
+  double initial_temperature = 0;     // [K]
+  Vec2 initial_velocity{};            // [m/s]
+  std::string turbulence;             // registry name: k_epsilon | laminar
+  std::string convection;             // registry name: linear_upwind | upwind | central
+  std::int64_t outer_iterations = 2;  // SIMPLEC iterations per time step
+  double velocity_relaxation = 1.0;
+  double momentum_tolerance = 1e-8;  // relative residual of the linear solvers
+  double pressure_tolerance = 1e-8;
+  bool energy = true;   // solve Eq. 23
+  bool gravity = true;  // alpha rho_f g in Eq. 19
+  std::vector<GasBoundaryConfig> boundaries;
+};
+
+// How particles and gas exchange momentum and heat (Eqs. 20, 24-33).
+struct CouplingConfig {
+  std::int64_t dem_steps = 10;      // DEM steps per CFD step; the CFD step is their span
+  std::string drag;                 // registry name: di_felice
+  std::string heat_transfer;        // registry name: ranz_marshall
+  double void_fraction_min = 0.3;   // lower bound of alpha_f
+  std::int64_t sample_points = 16;  // per particle, for its share in each cell
+};
+
+// The immersed tube and its heat transfer coefficient (Eqs. 34-35).
+struct TubeConfig {
+  std::string patch;
+  Vec2 centre{};
+  std::int64_t bins = 24;
+  double statistics_start = 0;  // run-phase time from which the averages count [s]
+  double probes_interval = 0;   // [s] between rows of probes.csv
 };
 
 struct CaseConfig {
@@ -95,6 +148,9 @@ struct CaseConfig {
   RunConfig run;
   OutputConfig output;
   CheckpointConfig checkpoint;
+  std::optional<GasConfig> gas;  // absent: particles only
+  CouplingConfig coupling;
+  std::optional<TubeConfig> tube;
 };
 
 // Reads, checks against the schema and returns the case. Throws ember::InputError with a message

@@ -419,6 +419,43 @@ void validate(const CaseConfig& c, const Lines& lines, const std::string& file) 
     }
   }
 
+  if (c.gas) {
+    for (std::size_t i = 0; i < c.gas->boundaries.size(); ++i) {
+      const GasBoundaryConfig& b = c.gas->boundaries[i];
+      const std::string shown = fmt::format("gas.boundaries[{}]", i);
+      for (std::size_t j = 0; j < i; ++j) {
+        if (c.gas->boundaries[j].patch == b.patch) {
+          fail(shown + ".patch", fmt::format("patch '{}' is listed twice (also in "
+                                             "gas.boundaries[{}])",
+                                             b.patch, j));
+        }
+      }
+      const auto only_for = [&](const std::string& key, const std::string& types) {
+        if (lines.count(shown + "." + key) != 0) {
+          fail(shown + "." + key,
+               fmt::format("not allowed with type: {}; it is a key of {}", b.type, types));
+        }
+      };
+      if (b.type != "velocity_inlet") {
+        only_for("velocity", "velocity_inlet");
+        only_for("intensity", "velocity_inlet");
+        only_for("length_scale", "velocity_inlet");
+      }
+      if (b.type != "pressure_outlet") only_for("pressure", "pressure_outlet");
+      if (b.type == "pressure_outlet" || b.type == "slip") {
+        only_for("temperature", "velocity_inlet and wall");
+      }
+    }
+  }
+  if (c.tube && !c.gas) {
+    fail("tube",
+         "needs a gas block: the heat transfer coefficients are taken against the "
+         "gas temperature of the bed");
+  }
+  if (!c.gas && lines.count("coupling") != 0) {
+    fail("coupling", "has no effect without a gas block; remove it or add gas");
+  }
+
   // A cell smaller than the neighbour-list reach would miss pairs; the relative slack accepts a
   // value typed as the decimal sum.
   const double reach = c.particles.diameter + c.dem.skin;

@@ -185,4 +185,28 @@ Binding list_size(std::vector<U> CaseConfig::*list) {
           }};
 }
 
+// A member of each item of a list inside a section: `gas.boundaries[].patch` ->
+// item_member(&CaseConfig::gas, &GasConfig::boundaries, &GasBoundaryConfig::patch).
+template <class S, class L, class U, class T>
+Binding item_member(S CaseConfig::*s, std::vector<U> L::*list, T U::*m) {
+  return {[s, list, m](CaseConfig& c, std::size_t i, const Value& v) {
+            bind_detail::assign((bind_detail::section(c.*s).*list).at(i).*m, v);
+          },
+          [s, list, m](const CaseConfig& c, std::size_t i) {
+            return bind_detail::to_value((bind_detail::section(c.*s).*list).at(i).*m);
+          }};
+}
+
+// A list inside a section, sized by the loader.
+template <class S, class L, class U>
+Binding list_size(S CaseConfig::*s, std::vector<U> L::*list) {
+  return {[s, list](CaseConfig& c, std::size_t, const Value& v) {
+            (bind_detail::section(c.*s).*list)
+                .resize(static_cast<std::size_t>(std::get<std::int64_t>(v)));
+          },
+          [s, list](const CaseConfig& c, std::size_t) {
+            return Value{static_cast<std::int64_t>((bind_detail::section(c.*s).*list).size())};
+          }};
+}
+
 }  // namespace ember::config

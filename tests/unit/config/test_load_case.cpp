@@ -165,7 +165,7 @@ TEST(ConfigErrors, MisspeltKey) {
 TEST(ConfigErrors, UnknownKeyWithoutNearName) {
   expect_error("unknown_key.yaml",
                "17: unknown key 'foo'; allowed keys: name, dimension, mesh, walls, gravity, "
-               "particles, contact, dem, fill, restart, run, output, checkpoint");
+               "particles, contact, dem, fill, restart, run, output, checkpoint, gas, coupling, tube");
 }
 
 // A required key left out: the line is the parent map's.
