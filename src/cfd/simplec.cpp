@@ -384,11 +384,23 @@ int FlowSolver::solve_steady(double tolerance, int max_iterations) {
                   max_iterations, report_.momentum_residual, tolerance));
 }
 
-void FlowSolver::advance(double time_step, int outer) {
+void FlowSolver::begin_time_step() {
   u_old_ = u_;
   flux_old_ = flux_;
   alpha_old_ = alpha_last_step_;
+  alpha_last_step_ = alpha_;
+}
+
+void FlowSolver::advance(double time_step, int outer) {
+  begin_time_step();
   for (int i = 0; i < outer; ++i) iterate(time_step);
+}
+
+void FlowSolver::restore_flux(const FaceScalarField& flux) {
+  if (flux.size() != flux_.size()) throw Error("cfd: restored mass flux has the wrong size");
+  flux_ = flux;
+  flux_old_ = flux_;
+  alpha_old_ = alpha_;
   alpha_last_step_ = alpha_;
 }
 

@@ -111,6 +111,12 @@ class FlowSolver {
   // One implicit Euler step of `time_step` with `outer` SIMPLEC iterations. The void fraction
   // of the previous step is remembered, so the caller sets the new alpha before calling.
   void advance(double time_step, int outer);
+  // The start of a step as advance() takes it (old velocity, flux and void fraction), for
+  // callers that interleave the iterations with other equations (turbulence).
+  void begin_time_step();
+  // A resumed run: the mass flux saved with the fields (instead of initialise_flux(), which
+  // would recompute it); the void fraction now is the one of the last step.
+  void restore_flux(const FaceScalarField& flux);
 
   // sum_c |sum_f F_f + V d(alpha rho)/dt| / (sum_f |F_f| + sum_c |V d(alpha rho)/dt|): the
   // mass imbalance after the last iteration relative to the mass flowing through the faces and

@@ -126,6 +126,7 @@ class Laminar final : public TurbulenceModel {
     std::fill(flow.effective_viscosity().begin(), flow.effective_viscosity().end(), mu_);
   }
   void begin_time_step() override {}
+  void restore(const CellScalarField&, const CellScalarField&) override {}
   const CellScalarField& turbulent_viscosity() const override { return mu_t_; }
   const CellScalarField& k() const override { return empty_; }
   const CellScalarField& epsilon() const override { return empty_; }
@@ -182,6 +183,15 @@ class KEpsilon final : public TurbulenceModel {
   void begin_time_step() override {
     k_.store_old();
     eps_.store_old();
+  }
+
+  void restore(const CellScalarField& k, const CellScalarField& epsilon) override {
+    if (k.size() != k_.values().size() || epsilon.size() != eps_.values().size()) {
+      throw Error("k-epsilon: restored fields have the wrong size");
+    }
+    k_.values() = k;
+    eps_.values() = epsilon;
+    update_viscosity();
   }
 
   void correct(FlowSolver& flow, double time_step) override {

@@ -112,6 +112,8 @@ class TurbulenceModel {
   virtual void correct(FlowSolver& flow, double time_step = 0.0) = 0;
   // Start of an implicit Euler step (k_old <- k ...).
   virtual void begin_time_step() = 0;
+  // A resumed run: k and epsilon as saved (mu_t follows); the laminar model ignores it.
+  virtual void restore(const CellScalarField& k, const CellScalarField& epsilon) = 0;
   [[nodiscard]] virtual const CellScalarField& turbulent_viscosity() const = 0;
   // k and epsilon (empty for the laminar model).
   [[nodiscard]] virtual const CellScalarField& k() const = 0;

@@ -37,7 +37,7 @@ void exchange(const mesh::Mesh& mesh, const CellLocator& locator, const Exchange
     p.external_force[1][i] = drag[1] + buoyancy[1];
     const double re = gas.density * d * alpha * speed / gas.viscosity;  // Eq. 28
     const double q =
-        RanzMarshall::heat_rate(RanzMarshall::nusselt(re, prandtl), d, gas.conductivity,
+        RanzMarshall::heat_rate(models.nusselt->nusselt(re, prandtl), d, gas.conductivity,
                                 gas_temperature[c], p.temperature[i]);
     p.external_heat_rate[i] = q;
     // Eqs. 30, 33: the reactions, per unit cell volume V = area x d_p (Eq. 20).

@@ -59,6 +59,35 @@ std::vector<double> TubeBins::particle_tube_h(const dem::WallSet& walls, unsigne
   return heat;
 }
 
+std::vector<double> TubeBins::gas_tube_h(const std::vector<double>& wall_heat_flux,
+                                         double wall_temperature, double bed_temperature) const {
+  std::vector<double> heat(static_cast<std::size_t>(bins_), 0.0);
+  const int ni = mesh_.n_internal_faces();
+  for (int k = 0; k < face_count_; ++k) {
+    const auto b = static_cast<std::size_t>(face_bin_[static_cast<std::size_t>(k)]);
+    heat[b] += wall_heat_flux.at(static_cast<std::size_t>(first_face_ + k - ni));
+  }
+  const double dt = wall_temperature - bed_temperature;
+  // Per m depth over the length: area / depth.
+  for (std::size_t b = 0; b < heat.size(); ++b) heat[b] /= area_[b] / depth_ * dt;  // Eq. 34
+  return heat;
+}
+
+double bed_gas_temperature(const mesh::Mesh& mesh, const std::vector<double>& void_fraction,
+                           const std::vector<double>& gas_temperature, double solids_threshold) {
+  double sum = 0, weight = 0, sum_all = 0, weight_all = 0;
+  for (std::size_t c = 0; c < void_fraction.size(); ++c) {
+    const double w = void_fraction[c] * mesh.cell_volumes[c];
+    sum_all += w * gas_temperature[c];
+    weight_all += w;
+    if (1.0 - void_fraction[c] >= solids_threshold) {
+      sum += w * gas_temperature[c];
+      weight += w;
+    }
+  }
+  return weight > 0 ? sum / weight : sum_all / weight_all;
+}
+
 std::vector<double> TubeBins::solids_fraction(const std::vector<double>& void_fraction) const {
   std::vector<double> sum(static_cast<std::size_t>(bins_), 0.0), length(sum.size(), 0.0);
   for (int k = 0; k < face_count_; ++k) {

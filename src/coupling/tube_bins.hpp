@@ -35,6 +35,12 @@ class TubeBins {
                                                     const std::vector<double>& feature_heat_rate,
                                                     double wall_temperature,
                                                     double bed_temperature) const;
+  // Gas-tube coefficient per bin (Eq. 34): the heat the tube's faces gave the gas (the energy
+  // equation's wall_heat_flux(), W per m depth, one value per boundary face), over the bin's
+  // tube length and (T_wall - T_bed).
+  [[nodiscard]] std::vector<double> gas_tube_h(const std::vector<double>& wall_heat_flux,
+                                               double wall_temperature,
+                                               double bed_temperature) const;
   // Local solids fraction per bin: the mean of 1 - alpha_f over the cells that touch the tube,
   // weighted by the length of their tube face.
   [[nodiscard]] std::vector<double> solids_fraction(const std::vector<double>& void_fraction) const;
@@ -48,5 +54,13 @@ class TubeBins {
   std::vector<int> face_bin_;
   std::vector<double> area_;
 };
+
+// T_bed of Eqs. 34-35 (docs/coupling.md): the mean gas temperature of the bed, weighted by
+// the gas volume alpha V of each cell, over the cells whose solids fraction 1 - alpha is at
+// least `solids_threshold`; all cells when none is.
+[[nodiscard]] double bed_gas_temperature(const mesh::Mesh& mesh,
+                                         const std::vector<double>& void_fraction,
+                                         const std::vector<double>& gas_temperature,
+                                         double solids_threshold = 0.05);
 
 }  // namespace ember::coupling

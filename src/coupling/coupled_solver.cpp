@@ -1,0 +1,173 @@
+#include "coupling/coupled_solver.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "core/error.hpp"
+
+namespace ember::coupling {
+
+CoupledSolver::CoupledSolver(const mesh::Mesh& mesh, dem::DemSolver& dem, const GasPhase& gas,
+                             const CouplingSettings& settings)
+    : mesh_(&mesh),
+      dem_(&dem),
+      gas_(gas),
+      settings_(settings),
+      dt_(dem.settings().time_step * settings.dem_steps),
+      locator_(mesh, dem.settings().cell_size),
+      void_fraction_(mesh, locator_, settings.void_fraction) {
+  if (settings.dem_steps < 1) throw Error("coupling: dem_steps must be at least 1");
+  const cfd::FluidProperties fluid{gas.gas.density, gas.gas.viscosity};
+  flow_ = std::make_unique<cfd::FlowSolver>(mesh, fluid, gas.flow_boundaries, gas.flow);
+  turbulence_ = cfd::make_turbulence_model(gas.turbulence, mesh, fluid, gas.turbulence_boundaries,
+                                           gas.turbulence_settings);
+  turbulence_->initialise(gas.initial_turbulence.k, gas.initial_turbulence.epsilon);
+  if (gas.energy) {
+    const cfd::ThermalProperties thermal{gas.gas.heat_capacity, gas.gas.conductivity,
+                                         gas.prandtl_turbulent};
+    energy_ = std::make_unique<cfd::EnergySolver>(mesh, fluid, thermal, gas.thermal_boundaries,
+                                                  gas.energy_settings);
+    std::fill(energy_->temperature().begin(), energy_->temperature().end(),
+              gas.initial_temperature);
+  }
+  uniform_temperature_.assign(static_cast<std::size_t>(mesh.n_cells()), gas.initial_temperature);
+  for (auto& u : flow_->velocity()) u = Vec3{{gas.initial_velocity[0], gas.initial_velocity[1], 0}};
+  void_fraction_.compute(dem.particles());
+  flow_->void_fraction() = void_fraction_.void_fraction();
+  flow_->initialise_flux();
+  // mu_eff of the initial k and epsilon, before the first momentum equation.
+  turbulence_->correct(*flow_, 0.0);
+  feature_heat_.assign(dem.feature_heat_rate().size(), 0.0);
+}
+
+const std::vector<double>& CoupledSolver::gas_temperature() const {
+  return energy_ ? energy_->temperature() : uniform_temperature_;
+}
+
+void CoupledSolver::exchange_with_particles() {
+  const auto nc = static_cast<std::size_t>(mesh_->n_cells());
+  gas_velocity_.resize(nc);
+  const auto& u = flow_->velocity();
+  for (std::size_t c = 0; c < nc; ++c) gas_velocity_[c] = {{u[c][0], u[c][1]}};
+  dem::ParticleStore2& p = dem_->particles();
+  exchange(*mesh_, locator_, settings_.models, gas_.gas, settings_.gravity,
+           settings_.void_fraction.depth, gas_velocity_, gas_temperature(),
+           void_fraction_.void_fraction(), p, sources_);
+  if (!energy_) {
+    std::fill(p.external_heat_rate.begin(), p.external_heat_rate.end(), 0.0);
+    std::fill(sources_.heat.begin(), sources_.heat.end(), 0.0);
+  }
+  // The totals, in a fixed order (deterministic).
+  balance_ = {};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    balance_.force_on_particles[0] += p.external_force[0][i];
+    balance_.force_on_particles[1] += p.external_force[1][i];
+    balance_.heat_to_particles += p.external_heat_rate[i];
+  }
+  const double depth = settings_.void_fraction.depth;
+  for (std::size_t c = 0; c < nc; ++c) {
+    const double volume = mesh_->cell_volumes[c] * depth;
+    balance_.force_on_gas +=
+        volume * (sources_.momentum_explicit[c] - sources_.momentum_implicit[c] * gas_velocity_[c]);
+    balance_.heat_to_gas += volume * sources_.heat[c];
+  }
+}
+
+void CoupledSolver::advance_gas() {
+  const auto nc = static_cast<std::size_t>(mesh_->n_cells());
+  const std::vector<double>& alpha = void_fraction_.void_fraction();
+  flow_->void_fraction() = alpha;
+  auto& s_explicit = flow_->momentum_source();
+  auto& s_implicit = flow_->momentum_source_coefficient();
+  const double rho = gas_.gas.density;
+  for (std::size_t c = 0; c < nc; ++c) {
+    const Vec2 weight = gas_.gravity ? (alpha[c] * rho) * settings_.gravity : Vec2{};
+    const Vec2 s = sources_.momentum_explicit[c] + weight;
+    s_explicit[c] = Vec3{{s[0], s[1], 0.0}};
+    s_implicit[c] = sources_.momentum_implicit[c];
+  }
+  flow_->begin_time_step();
+  turbulence_->begin_time_step();
+  for (int i = 0; i < gas_.outer_iterations; ++i) {
+    flow_->iterate(dt_);
+    turbulence_->correct(*flow_, dt_);
+  }
+  if (energy_) {
+    energy_->heat_source() = sources_.heat;
+    energy_->begin_time_step();
+    energy_->iterate(*flow_, turbulence_.get(), dt_);
+  }
+}
+
+void CoupledSolver::step() {
+  void_fraction_.compute(dem_->particles());
+  exchange_with_particles();
+  std::fill(feature_heat_.begin(), feature_heat_.end(), 0.0);
+  for (int s = 0; s < settings_.dem_steps; ++s) {
+    dem_->step();
+    const std::vector<double>& q = dem_->feature_heat_rate();
+    for (std::size_t f = 0; f < q.size(); ++f) feature_heat_[f] += q[f];
+  }
+  for (double& q : feature_heat_) q /= settings_.dem_steps;
+  advance_gas();
+}
+
+std::vector<double> CoupledSolver::wall_heat_flux() const {
+  if (!energy_)
+    return std::vector<double>(static_cast<std::size_t>(mesh_->n_boundary_faces()), 0.0);
+  return energy_->wall_heat_flux();
+}
+
+GasState CoupledSolver::gas_state() const {
+  GasState s;
+  const auto& u = flow_->velocity();
+  s.ux.resize(u.size());
+  s.uy.resize(u.size());
+  for (std::size_t c = 0; c < u.size(); ++c) {
+    s.ux[c] = u[c][0];
+    s.uy[c] = u[c][1];
+  }
+  s.p = flow_->pressure();
+  s.alpha = flow_->void_fraction();
+  s.flux = flow_->mass_flux();
+  s.mu_eff = flow_->effective_viscosity();
+  s.k = turbulence_->k();
+  s.epsilon = turbulence_->epsilon();
+  s.temperature = gas_temperature();
+  return s;
+}
+
+void CoupledSolver::restore_gas_state(const GasState& s) {
+  const auto nc = static_cast<std::size_t>(mesh_->n_cells());
+  const auto nf = static_cast<std::size_t>(mesh_->n_faces());
+  const auto check = [](const std::vector<double>& v, std::size_t n, const char* what) {
+    if (v.size() != n) {
+      throw InputError(
+          fmt::format("gas state: '{}' has {} values, the mesh needs {}", what, v.size(), n));
+    }
+  };
+  check(s.ux, nc, "ux");
+  check(s.uy, nc, "uy");
+  check(s.p, nc, "p");
+  check(s.alpha, nc, "alpha");
+  check(s.flux, nf, "flux");
+  check(s.mu_eff, nf, "mu_eff");
+  check(s.temperature, nc, "temperature");
+  auto& u = flow_->velocity();
+  for (std::size_t c = 0; c < nc; ++c) u[c] = Vec3{{s.ux[c], s.uy[c], 0.0}};
+  flow_->pressure() = s.p;
+  flow_->void_fraction() = s.alpha;
+  flow_->restore_flux(s.flux);
+  flow_->effective_viscosity() = s.mu_eff;
+  if (!turbulence_->k().empty()) {
+    check(s.k, nc, "k");
+    check(s.epsilon, nc, "epsilon");
+    turbulence_->restore(s.k, s.epsilon);
+    // restore() recomputes mu_t only; mu_eff on the faces is the saved one.
+    flow_->effective_viscosity() = s.mu_eff;
+  }
+  if (energy_) energy_->temperature() = s.temperature;
+}
+
+}  // namespace ember::coupling

@@ -1,0 +1,132 @@
+// The paper's coupled time loop (DESIGN.md, "Parts and the way data flows"). One gas step of
+// dt_f = n dt_p takes the state at t^n to t^(n+1):
+//   1. the void fraction of every cell from the particles at t^n (Eq. 20);
+//   2. drag and buoyancy on every particle from the gas at t^n (Eqs. 24-29) and the
+//      gas-particle convection (Eqs. 31-32), held over the DEM sub-steps, and their reactions
+//      per cell (Eqs. 30, 33), so that momentum and heat balance to round-off (exchange.hpp);
+//   3. n DEM steps (contacts and conduction, Eqs. 1-17);
+//   4. the gas from t^n to t^(n+1) by implicit Euler: `outer_iterations` SIMPLEC iterations,
+//      each followed by the turbulence model, then the energy equation (Eqs. 18-23), with the
+//      void fraction of 1, the sources of 2 and, optionally, gravity alpha rho_f g in Eq. 19.
+// The reaction of step 2 enters the gas semi-implicitly (explicit part plus beta u^(n+1)), so
+// stiff drag in a dense bed stays stable at the paper's step.
+//
+// Usage: CoupledSolver s(mesh, dem, gas, settings); while (...) s.step();
+// Limitations: 2D (cell volume = area x d_p); particles take the gas state of the cell that
+// holds their centre (no interpolation inside the cell); one particle diameter for d_p.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cfd/energy.hpp"
+#include "cfd/simplec.hpp"
+#include "cfd/turbulence.hpp"
+#include "coupling/cell_locator.hpp"
+#include "coupling/exchange.hpp"
+#include "coupling/void_fraction.hpp"
+#include "dem/dem_solver.hpp"
+#include "mesh/mesh.hpp"
+
+namespace ember::coupling {
+
+// The gas phase as the solvers of src/cfd take it.
+struct GasPhase {
+  GasProperties gas;
+  double prandtl_turbulent = 0.85;
+  std::string turbulence = "k_epsilon";  // registry name (cfd/turbulence.hpp)
+  std::vector<cfd::FlowBoundarySpec> flow_boundaries;
+  std::vector<cfd::TurbulenceBoundarySpec> turbulence_boundaries;
+  std::vector<cfd::ThermalBoundarySpec> thermal_boundaries;
+  cfd::FlowSettings flow;
+  cfd::TurbulenceSettings turbulence_settings;
+  cfd::ScalarTransportSettings energy_settings;
+  int outer_iterations = 2;
+  bool energy = true;   // solve Eq. 23 and exchange heat with the particles
+  bool gravity = true;  // alpha rho_f g in Eq. 19
+  Vec2 initial_velocity{};
+  double initial_temperature = 273.0;
+  cfd::InletTurbulence initial_turbulence{1e-4, 1e-4};
+};
+
+struct CouplingSettings {
+  int dem_steps = 10;  // DEM steps per gas step
+  VoidFractionSettings void_fraction;
+  ExchangeModels models;
+  Vec2 gravity{};
+};
+
+// Totals of the last exchange (step 2), for the balance checks.
+struct ExchangeBalance {
+  Vec2 force_on_particles{};  // sum of drag + buoyancy on the particles [N]
+  Vec2 force_on_gas{};        // sum over cells of (S_explicit - beta u^n) V [N]
+  double heat_to_particles = 0;
+  double heat_to_gas = 0;  // sum over cells of Q_fp V [W]
+};
+
+// The gas fields a checkpoint holds: with them a resumed run is bit-identical.
+struct GasState {
+  std::vector<double> ux, uy, p, alpha, flux, mu_eff, k, epsilon, temperature;
+};
+
+class CoupledSolver {
+ public:
+  // `dem` is stepped by this solver; it must outlive it.
+  CoupledSolver(const mesh::Mesh& mesh, dem::DemSolver& dem, const GasPhase& gas,
+                const CouplingSettings& settings);
+
+  // One gas step (steps 1-4 above).
+  void step();
+
+  [[nodiscard]] double time_step() const { return dt_; }
+  [[nodiscard]] double time() const { return dem_->time(); }
+  [[nodiscard]] int dem_steps() const { return settings_.dem_steps; }
+  [[nodiscard]] dem::DemSolver& dem() { return *dem_; }
+  [[nodiscard]] const dem::DemSolver& dem() const { return *dem_; }
+  [[nodiscard]] cfd::FlowSolver& flow() { return *flow_; }
+  [[nodiscard]] const cfd::FlowSolver& flow() const { return *flow_; }
+  [[nodiscard]] const cfd::TurbulenceModel& turbulence() const { return *turbulence_; }
+  // Null when gas.energy is off.
+  [[nodiscard]] const cfd::EnergySolver* energy() const { return energy_.get(); }
+  // Gas temperature per cell (uniform gas.initial_temperature when energy is off).
+  [[nodiscard]] const std::vector<double>& gas_temperature() const;
+  [[nodiscard]] const VoidFraction& void_fraction() const { return void_fraction_; }
+  [[nodiscard]] const CellLocator& locator() const { return locator_; }
+  [[nodiscard]] const ExchangeSources& sources() const { return sources_; }
+  [[nodiscard]] const ExchangeBalance& balance() const { return balance_; }
+  [[nodiscard]] const GasPhase& gas_phase() const { return gas_; }
+  [[nodiscard]] const CouplingSettings& settings() const { return settings_; }
+  // Heat from each DEM wall feature into the particles, averaged over the DEM sub-steps of the
+  // last gas step [W] (the particle-tube flux of Eq. 35 is built from it).
+  [[nodiscard]] const std::vector<double>& feature_heat_rate() const { return feature_heat_; }
+  // Heat flow into the gas through every boundary face over the last gas step [W per m depth]
+  // (energy.hpp; zero when energy is off).
+  [[nodiscard]] std::vector<double> wall_heat_flux() const;
+
+  [[nodiscard]] GasState gas_state() const;
+  // Sets the gas fields of a checkpoint (taken at the end of a gas step).
+  void restore_gas_state(const GasState& s);
+
+ private:
+  void exchange_with_particles();
+  void advance_gas();
+
+  const mesh::Mesh* mesh_;
+  dem::DemSolver* dem_;
+  GasPhase gas_;
+  CouplingSettings settings_;
+  double dt_;
+  CellLocator locator_;
+  VoidFraction void_fraction_;
+  std::unique_ptr<cfd::FlowSolver> flow_;
+  std::unique_ptr<cfd::TurbulenceModel> turbulence_;
+  std::unique_ptr<cfd::EnergySolver> energy_;
+  std::vector<double> uniform_temperature_;
+  ExchangeSources sources_;
+  ExchangeBalance balance_;
+  std::vector<Vec2> gas_velocity_;
+  std::vector<double> feature_heat_;
+};
+
+}  // namespace ember::coupling
