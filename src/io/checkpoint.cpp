@@ -1,8 +1,11 @@
 #include "io/checkpoint.hpp"
 
 #include <fmt/format.h>
+#include <signal.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <string_view>
 #include <utility>
@@ -102,7 +105,30 @@ std::vector<std::filesystem::path> list_checkpoints(const std::filesystem::path&
   return paths;
 }
 
+void remove_stale_temporaries(const std::filesystem::path& folder) {
+  std::error_code ec;
+  std::vector<std::filesystem::path> stale;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+    const std::string name = entry.path().filename().string();
+    // ".checkpoint_<step>.h5.tmp<pid>": atomic_temporary_path() of a checkpoint.
+    const auto tmp = name.rfind(".tmp");
+    if (!name.starts_with(".") || tmp == std::string::npos ||
+        step_of(name.substr(1, tmp - 1)) < 0) {
+      continue;
+    }
+    int pid = 0;
+    const char* first = name.data() + tmp + 4;
+    const char* last = name.data() + name.size();
+    const auto [end, parsed] = std::from_chars(first, last, pid);
+    if (parsed != std::errc{} || end != last || pid <= 0) continue;
+    // A process that is gone left it (killed while writing); a live one may be writing it.
+    if (pid != ::getpid() && ::kill(pid, 0) != 0 && errno == ESRCH) stale.push_back(entry.path());
+  }
+  for (const auto& path : stale) std::filesystem::remove(path, ec);
+}
+
 void prune_checkpoints(const std::filesystem::path& folder, std::int64_t keep) {
+  remove_stale_temporaries(folder);
   const auto all = list_checkpoints(folder);
   const auto n = static_cast<std::int64_t>(all.size());
   for (std::int64_t k = 0; k + keep < n; ++k) {

@@ -59,7 +59,11 @@ void write_checkpoint(const std::filesystem::path& path, const dem::ParticleStor
 [[nodiscard]] std::vector<std::filesystem::path> list_checkpoints(
     const std::filesystem::path& folder);
 
-// Deletes all but the newest `keep` checkpoints of `folder`.
+// Deletes the temporaries (.checkpoint_<step>.h5.tmp<pid>) that processes no longer running left
+// in `folder` when they were killed while writing a checkpoint.
+void remove_stale_temporaries(const std::filesystem::path& folder);
+
+// Deletes all but the newest `keep` checkpoints of `folder`, and stale temporaries.
 void prune_checkpoints(const std::filesystem::path& folder, std::int64_t keep);
 
 }  // namespace ember::io

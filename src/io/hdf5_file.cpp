@@ -4,6 +4,8 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <charconv>
+#include <string_view>
 #include <type_traits>
 #include <utility>
 
@@ -29,8 +31,25 @@ class QuietErrors {
   void* data_ = nullptr;
 };
 
+struct ErrorStack {
+  std::string message;
+  int system_error = 0;
+};
+
+// The errno in an entry of HDF5's file drivers ("file write failed: ..., errno = 28, error
+// message = 'No space left on device', ..."), 0 if there is none.
+int errno_in(const std::string& entry) {
+  constexpr std::string_view key = "errno = ";
+  const auto at = entry.find(key);
+  if (at == std::string::npos) return 0;
+  int value = 0;
+  const char* first = entry.data() + at + key.size();
+  const auto [end, ec] = std::from_chars(first, entry.data() + entry.size(), value);
+  return ec == std::errc{} && end != first ? value : 0;
+}
+
 // The outermost entry of HDF5's error stack says what failed, the innermost says why.
-std::string take_error_stack() {
+ErrorStack take_error_stack() {
   std::vector<std::string> entries;
   H5Ewalk2(
       H5E_DEFAULT, H5E_WALK_DOWNWARD,
@@ -40,14 +59,26 @@ std::string take_error_stack() {
       },
       &entries);
   H5Eclear2(H5E_DEFAULT);
-  if (entries.empty()) return "unknown error";
-  if (entries.size() == 1 || entries.front() == entries.back()) return entries.front();
-  return entries.front() + ": " + entries.back();
+  ErrorStack stack;
+  for (const std::string& e : entries) {
+    if (stack.system_error == 0) stack.system_error = errno_in(e);
+  }
+  if (entries.empty()) {
+    stack.message = "unknown error";
+  } else if (entries.size() == 1 || entries.front() == entries.back()) {
+    stack.message = entries.front();
+  } else {
+    stack.message = entries.front() + ": " + entries.back();
+  }
+  return stack;
 }
 
 template <typename T>
 T check(T result, const std::string& action) {
-  if (result < 0) throw Hdf5Error(action, take_error_stack());
+  if (result < 0) {
+    ErrorStack stack = take_error_stack();
+    throw Hdf5Error(action, std::move(stack.message), stack.system_error);
+  }
   return result;
 }
 
@@ -169,8 +200,10 @@ Handle open_scalar_attribute(hid_t file, const std::filesystem::path& file_path,
 
 }  // namespace
 
-Hdf5Error::Hdf5Error(const std::string& action, std::string library_message)
-    : Error(action + ": " + library_message), library_message_(std::move(library_message)) {}
+Hdf5Error::Hdf5Error(const std::string& action, std::string library_message, int system_error)
+    : Error(action + ": " + library_message),
+      library_message_(std::move(library_message)),
+      system_error_(system_error) {}
 
 Hdf5File::Hdf5File(std::int64_t file_id, std::filesystem::path path)
     : id_(file_id), path_(std::move(path)) {}
@@ -192,6 +225,13 @@ Hdf5File::~Hdf5File() {
     const QuietErrors quiet;
     H5Fclose(id_);
   }
+}
+
+void Hdf5File::close() {
+  if (id_ < 0) return;
+  const QuietErrors quiet;
+  // The identifier is given up either way: HDF5 keeps what it could not write to itself.
+  check(H5Fclose(std::exchange(id_, -1)), fmt::format("closing '{}'", path_.string()));
 }
 
 Hdf5File Hdf5File::create(const std::filesystem::path& path) {

@@ -19,12 +19,16 @@ namespace ember::io {
 // A failure inside the HDF5 library. what() is "<action>: <HDF5's words>".
 class Hdf5Error : public Error {
  public:
-  Hdf5Error(const std::string& action, std::string library_message);
+  Hdf5Error(const std::string& action, std::string library_message, int system_error = 0);
   // HDF5's own description: the outermost and the innermost entries of its error stack.
   [[nodiscard]] const std::string& library_message() const { return library_message_; }
+  // The errno of a refused read or write of the file (HDF5's "errno = N" in its stack), 0 when
+  // the failure was not the operating system's.
+  [[nodiscard]] int system_error() const { return system_error_; }
 
  private:
   std::string library_message_;
+  int system_error_ = 0;
 };
 
 class Hdf5File {
@@ -48,6 +52,10 @@ class Hdf5File {
   ~Hdf5File();
 
   [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+
+  // Writes what HDF5 still holds in memory and closes the file; throws Hdf5Error if that fails
+  // (a full disk is often first seen here). The destructor closes too, but cannot report.
+  void close();
 
   // Whether a group or dataset exists at `object_path` (false if a group on the way is missing).
   [[nodiscard]] bool exists(const std::string& object_path) const;

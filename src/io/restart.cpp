@@ -159,6 +159,30 @@ RestartData read_checked(const Hdf5File& file) {
   return data;
 }
 
+// The file itself, at `tmp` (write_restart makes it atomic).
+void write_restart_file(const std::filesystem::path& tmp, const dem::ParticleStore<2>& particles,
+                        const RestartInfo& info, const RestartExtras& extras) {
+  Hdf5File file = Hdf5File::create(tmp);
+  file.set_string_attribute("/", "format", format_name);
+  file.set_integer_attribute("/", "format_version", restart_format_version);
+  file.set_integer_attribute("/", "dimension", dimension);
+
+  file.write_array(particle_dataset("id"), particles.id);
+  for (std::size_t k = 0; k < real_names.size(); ++k) {
+    file.write_array(particle_dataset(real_names[k]),
+                     std::span<const double>(real_array(particles, k)));
+  }
+
+  file.set_real_attribute("/run", "time", info.time);
+  file.set_integer_attribute("/run", "step", info.step);
+  file.set_string_attribute("/run", "case_name", info.case_name);
+  file.set_string_attribute("/run", "case_text", info.case_text);
+
+  for (const auto& [name, values] : extras.real) file.write_array("/" + name, values);
+  for (const auto& [name, values] : extras.integer) file.write_array("/" + name, values);
+  file.close();  // errors at the final flush are errors of the write
+}
+
 }  // namespace
 
 void write_restart(const std::filesystem::path& path, const dem::ParticleStore<2>& particles,
@@ -173,24 +197,13 @@ void write_restart(const std::filesystem::path& path, const dem::ParticleStore<2
   }
 
   write_path_atomically(path, [&](const std::filesystem::path& tmp) {
-    Hdf5File file = Hdf5File::create(tmp);
-    file.set_string_attribute("/", "format", format_name);
-    file.set_integer_attribute("/", "format_version", restart_format_version);
-    file.set_integer_attribute("/", "dimension", dimension);
-
-    file.write_array(particle_dataset("id"), particles.id);
-    for (std::size_t k = 0; k < real_names.size(); ++k) {
-      file.write_array(particle_dataset(real_names[k]),
-                       std::span<const double>(real_array(particles, k)));
+    try {
+      write_restart_file(tmp, particles, info, extras);
+    } catch (const Hdf5Error& e) {
+      // A refused write (a full disk, a size limit) is said as such, naming the file written.
+      if (e.system_error() != 0) throw WriteError(path, e.system_error());
+      throw;
     }
-
-    file.set_real_attribute("/run", "time", info.time);
-    file.set_integer_attribute("/run", "step", info.step);
-    file.set_string_attribute("/run", "case_name", info.case_name);
-    file.set_string_attribute("/run", "case_text", info.case_text);
-
-    for (const auto& [name, values] : extras.real) file.write_array("/" + name, values);
-    for (const auto& [name, values] : extras.integer) file.write_array("/" + name, values);
   });
 }
 
