@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "app/bench_cfd.hpp"
 #include "app/bench_dem.hpp"
 #include "app/case_setup.hpp"
 #include "app/mesh_report.hpp"
@@ -78,6 +79,34 @@ int run_cli(int argc, char** argv) {
   bench_dem->add_flag("--scaling", bench_options.scaling,
                       "cost per particle-step from 1e4 to 1e6 particles instead");
 
+  app::BenchCfdOptions cfd_options;
+  auto* bench_cfd =
+      bench->add_subcommand("cfd", "wall time of the gas step on the paper's bed-with-tube mesh");
+  bench_cfd->add_option("--mesh", cfd_options.mesh, "mesh (.geo or .msh)")->capture_default_str();
+  bench_cfd->add_option("--steps", cfd_options.steps, "timed steps per measurement")
+      ->capture_default_str();
+  bench_cfd->add_option("--repeats", cfd_options.repeats, "measurements (median reported)")
+      ->capture_default_str();
+  bench_cfd->add_option("--warmup", cfd_options.warmup, "untimed steps first")
+      ->capture_default_str();
+  bench_cfd->add_option("--threads", cfd_options.threads, "thread counts")->capture_default_str();
+  bench_cfd->add_option("--dt", cfd_options.time_step, "time step [s]")->capture_default_str();
+  bench_cfd->add_option("--outer", cfd_options.outer, "SIMPLEC iterations per step")
+      ->capture_default_str();
+  bench_cfd
+      ->add_option("--non-orthogonal-correctors", cfd_options.non_orthogonal_correctors,
+                   "extra pressure solves per iteration")
+      ->capture_default_str();
+  bench_cfd->add_option("--pressure-solver", cfd_options.pressure_solver)->capture_default_str();
+  bench_cfd->add_option("--pressure-tolerance", cfd_options.pressure_tolerance)
+      ->capture_default_str();
+  bench_cfd->add_option("--momentum-solver", cfd_options.momentum_solver)->capture_default_str();
+  bench_cfd->add_option("--momentum-tolerance", cfd_options.momentum_tolerance)
+      ->capture_default_str();
+  bench_cfd->add_option("--scalar-solver", cfd_options.scalar_solver, "k, epsilon and T")
+      ->capture_default_str();
+  bench_cfd->add_option("--scalar-tolerance", cfd_options.scalar_tolerance)->capture_default_str();
+
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -114,6 +143,7 @@ int run_cli(int argc, char** argv) {
       return app::run_case(setup, run_options);
     }
     if (bench_dem->parsed()) return app::bench_dem(bench_options);
+    if (bench_cfd->parsed()) return app::bench_cfd(cfd_options);
   } catch (const InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
