@@ -15,6 +15,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <system_error>
 #include <utility>
 #include <vector>
@@ -49,6 +50,27 @@ std::vector<const KeySpec*> children(const std::string& parent) {
     if (parent_of(key.path) == parent) out.push_back(&key);
   }
   return out;
+}
+
+// The gas boundary keys that belong to some types only: validate() refuses them with the other
+// types, and resolved_yaml leaves them out there (their defaults are filled in for every type).
+struct GasBoundaryKey {
+  std::string_view key;
+  std::vector<std::string_view> types;
+};
+const std::vector<GasBoundaryKey> gas_boundary_keys{
+    {"velocity", {"velocity_inlet"}},
+    {"intensity", {"velocity_inlet"}},
+    {"length_scale", {"velocity_inlet"}},
+    {"pressure", {"pressure_outlet"}},
+    {"temperature", {"velocity_inlet", "wall"}},
+};
+
+bool gas_boundary_key_applies(std::string_view key, std::string_view type) {
+  for (const GasBoundaryKey& k : gas_boundary_keys) {
+    if (k.key == key) return std::find(k.types.begin(), k.types.end(), type) != k.types.end();
+  }
+  return true;  // patch, type: keys of every boundary
 }
 
 int line_of(const YAML::Node& node) { return node.Mark().line + 1; }
@@ -430,20 +452,13 @@ void validate(const CaseConfig& c, const Lines& lines, const std::string& file) 
                                              b.patch, j));
         }
       }
-      const auto only_for = [&](const std::string& key, const std::string& types) {
-        if (lines.count(shown + "." + key) != 0) {
-          fail(shown + "." + key,
-               fmt::format("not allowed with type: {}; it is a key of {}", b.type, types));
+      for (const GasBoundaryKey& key : gas_boundary_keys) {
+        if (!gas_boundary_key_applies(key.key, b.type) &&
+            lines.count(shown + "." + std::string(key.key)) != 0) {
+          fail(shown + "." + std::string(key.key),
+               fmt::format("not allowed with type: {}; it is a key of {}", b.type,
+                           fmt::join(key.types, " and ")));
         }
-      };
-      if (b.type != "velocity_inlet") {
-        only_for("velocity", "velocity_inlet");
-        only_for("intensity", "velocity_inlet");
-        only_for("length_scale", "velocity_inlet");
-      }
-      if (b.type != "pressure_outlet") only_for("pressure", "pressure_outlet");
-      if (b.type == "pressure_outlet" || b.type == "slip") {
-        only_for("temperature", "velocity_inlet and wall");
       }
     }
   }
@@ -483,6 +498,10 @@ void emit_map(YAML::Emitter& out, const CaseConfig& c, const std::string& parent
               std::size_t item) {
   for (const KeySpec* key : children(parent)) {
     if (key->given && !key->given(c, item)) continue;
+    if (parent == "gas.boundaries[]" && c.gas &&
+        !gas_boundary_key_applies(name_of(key->path), c.gas->boundaries[item].type)) {
+      continue;
+    }
     const Value v = key->bind.get(c, item);
     out << YAML::Key << name_of(key->path) << YAML::Value;
     switch (key->type) {

@@ -141,6 +141,26 @@ TEST(ConfigLoad, ResolvedYamlLoadsBackToTheSameCase) {
   EXPECT_EQ(b.restart.write, a.restart.write);
 }
 
+// Found by fuzzing (tests/fuzz/fuzz_case_loader.cpp): resolved_yaml wrote every gas boundary
+// key for every type (pressure for an inlet, velocity for a wall, ...), which load_case then
+// refused, so a checkpoint of a case with gas could not be resumed.
+TEST(ConfigLoad, ResolvedYamlOfGasBoundariesLoadsBack) {
+  const CaseConfig a = load_case(data("gas_boundaries.yaml"));
+  const std::string text = resolved_yaml(a);
+  const fs::path file = fs::temp_directory_path() / "ember_test_config_resolved_gas.yaml";
+  std::ofstream(file) << text;
+  const CaseConfig b = load_case(file);
+  fs::remove(file);
+  EXPECT_EQ(resolved_yaml(b), text);
+  ASSERT_TRUE(b.gas.has_value());
+  ASSERT_EQ(b.gas->boundaries.size(), 5u);
+  // The values given in gas_boundaries.yaml.
+  EXPECT_EQ(b.gas->boundaries[0].velocity[1], 1.2);
+  EXPECT_EQ(b.gas->boundaries[1].pressure, 10.0);
+  EXPECT_EQ(b.gas->boundaries[3].temperature, 373.0);
+  EXPECT_EQ(text.find("pressure: 0"), std::string::npos) << text;  // only the outlet's
+}
+
 TEST(ConfigLoad, ResolvedYamlWritesTheDefaults) {
   const std::string text = resolved_yaml(load_case(data("min.yaml")));
   EXPECT_NE(text.find("dimension: 2\n"), std::string::npos) << text;
