@@ -12,7 +12,7 @@ function(ember_test name)
 endfunction()
 
 set(EMBER_TEST_DIRS unit/core unit/config unit/mesh unit/dem unit/io verification/dem app
-    unit/cfd verification/cfd unit/coupling
+    unit/cfd verification/cfd unit/coupling verification/coupling
     CACHE STRING "Test folders to build (a subset speeds up work on one module)")
 foreach(dir ${EMBER_TEST_DIRS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)

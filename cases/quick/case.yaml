@@ -1,6 +1,7 @@
-# The quick case: a small bed with a hot tube, filled with 3,000 glass beads of 1 mm that fall,
-# settle around the tube and then conduct heat from it for half a second. About a minute on
-# two cores. See README.md beside this file.
+# The quick case: a small bed with a hot tube, filled with 3,000 glass beads of 1 mm that fall
+# and settle around the tube; then air blows in at 1.2 m/s (about twice u_mf, as Case 1 of the
+# paper) and the bed bubbles around the hot tube for half a second. About a minute on two cores.
+# See README.md beside this file.
 name: quick
 mesh:
   file: bed_with_tube.geo        # 60 mm x 200 mm, tube of 12 mm at y = 35 mm
@@ -36,8 +37,21 @@ restart:
   write: packed_bed.h5
 run:
   end_time: 0.5
+gas:                             # air, Table 1 of the paper
+  boundaries:
+    - {patch: inlet, type: velocity_inlet, velocity: [0.0, 1.2], temperature: 273}
+    - {patch: outlet, type: pressure_outlet}
+    - {patch: walls, type: wall}
+    - {patch: tube, type: wall, temperature: 373.0}
+coupling:
+  dem_steps: 10                  # gas step 5e-5 s, as the paper
+tube:
+  patch: tube
+  centre: [0.030, 0.035]
+  statistics_start: 0.1          # s of the run phase
 output:
   particles_interval: 0.02
+  gas_interval: 0.02
 checkpoint:
   interval: 0.25                 # s of simulated time; ember resume continues from the newest
   keep: 2

@@ -1,6 +1,6 @@
-add_library(ember_app case_setup.cpp mesh_report.cpp run_case.cpp run_control.cpp bench_dem.cpp
+add_library(ember_app case_setup.cpp gas_run.cpp mesh_report.cpp run_case.cpp run_control.cpp bench_dem.cpp
                       bench_cfd.cpp)
-target_link_libraries(ember_app PUBLIC ember_config ember_mesh ember_dem ember_io ember_cfd
+target_link_libraries(ember_app PUBLIC ember_config ember_mesh ember_dem ember_io ember_cfd ember_coupling
                       PRIVATE spdlog::spdlog fmt::fmt)
 
 add_executable(ember main.cpp)

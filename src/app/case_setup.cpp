@@ -5,13 +5,138 @@
 
 #include <algorithm>
 
+#include "cfd/convection_scheme.hpp"
 #include "core/error.hpp"
+#include "coupling/models.hpp"
 #include "dem/walls_from_mesh.hpp"
 #include "io/contact_history.hpp"
 #include "io/restart.hpp"
 #include "mesh/gmsh_reader.hpp"
 
 namespace ember::app {
+namespace {
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+// The registry row `name`, or InputError naming the key and the valid names.
+void check_name(const std::string& where, const std::string& key, const std::string& name,
+                const std::vector<std::string>& valid) {
+  if (std::find(valid.begin(), valid.end(), name) == valid.end()) {
+    throw InputError(
+        fmt::format("{}: {}: unknown name '{}'; allowed: {}", where, key, name, joined(valid)));
+  }
+}
+
+// The gas block as the coupled solver takes it; every mesh patch gets exactly one condition.
+void prepare_gas(CaseSetup& s, const std::string& where) {
+  const auto& c = s.config;
+  const config::GasConfig& g = *c.gas;
+  check_name(where, "gas.turbulence", g.turbulence, cfd::turbulence_model_names());
+  check_name(where, "gas.convection", g.convection, cfd::convection_scheme_names());
+  std::vector<std::string> drags, nusselts;
+  for (const auto& m : coupling::drag_models) drags.emplace_back(m.name);
+  for (const auto& m : coupling::nusselt_models) nusselts.emplace_back(m.name);
+  check_name(where, "coupling.drag", c.coupling.drag, drags);
+  check_name(where, "coupling.heat_transfer", c.coupling.heat_transfer, nusselts);
+
+  coupling::GasPhase gas;
+  gas.gas = {g.density, g.viscosity, g.conductivity, g.heat_capacity};
+  gas.turbulence = g.turbulence;
+  gas.outer_iterations = static_cast<int>(g.outer_iterations);
+  gas.energy = g.energy;
+  gas.gravity = g.gravity;
+  gas.initial_velocity = g.initial_velocity;
+  gas.initial_temperature = g.initial_temperature;
+  gas.flow.convection = g.convection;
+  gas.flow.velocity_relaxation = g.velocity_relaxation;
+  gas.flow.momentum_solver = {"bicgstab_diagonal", g.momentum_tolerance, 1000};
+  gas.flow.pressure_solver = {"cg_ic", g.pressure_tolerance, 4000};
+  gas.turbulence_settings.solver = {"bicgstab_ilu", g.momentum_tolerance, 1000};
+  gas.turbulence_settings.relaxation = 1.0;  // transient: the time term bounds the update
+  gas.energy_settings = {g.convection, {"bicgstab_ilu", g.momentum_tolerance, 1000}, 1.0, "energy"};
+
+  for (const std::string& patch : s.mesh.patch_names()) {
+    const auto it = std::find_if(g.boundaries.begin(), g.boundaries.end(),
+                                 [&](const auto& b) { return b.patch == patch; });
+    if (it == g.boundaries.end()) {
+      throw InputError(fmt::format(
+          "{}: gas.boundaries: mesh patch '{}' has no gas condition; add an item with patch: {} "
+          "and type: velocity_inlet, pressure_outlet, wall or slip",
+          where, patch, patch));
+    }
+  }
+  for (std::size_t i = 0; i < g.boundaries.size(); ++i) {
+    const config::GasBoundaryConfig& b = g.boundaries[i];
+    if (!s.mesh.has_patch(b.patch)) {
+      throw InputError(
+          fmt::format("{}: gas.boundaries[{}].patch: '{}' is not in mesh '{}'; its "
+                      "patches are: {}",
+                      where, i, b.patch, c.mesh.file.string(), joined(s.mesh.patch_names())));
+    }
+    const Vec3 u{{b.velocity[0], b.velocity[1], 0.0}};
+    if (b.type == "velocity_inlet") {
+      const double speed = norm(b.velocity);
+      gas.flow_boundaries.push_back({b.patch, "velocity_inlet", u, 0.0, nullptr});
+      gas.turbulence_boundaries.push_back({b.patch, "inlet", speed, b.intensity, b.length_scale});
+      gas.thermal_boundaries.push_back(
+          {b.patch, "inlet", b.temperature > 0 ? b.temperature : g.initial_temperature});
+    } else if (b.type == "pressure_outlet") {
+      gas.flow_boundaries.push_back({b.patch, "pressure_outlet", {}, b.pressure, nullptr});
+      gas.turbulence_boundaries.push_back({b.patch, "outlet"});
+      gas.thermal_boundaries.push_back({b.patch, "outlet", 0.0});
+    } else if (b.type == "wall") {
+      gas.flow_boundaries.push_back({b.patch, "no_slip_wall", {}, 0.0, nullptr});
+      gas.turbulence_boundaries.push_back({b.patch, "wall"});
+      gas.thermal_boundaries.push_back(
+          {b.patch, b.temperature > 0 ? "fixed_temperature" : "adiabatic", b.temperature});
+    } else {  // slip
+      gas.flow_boundaries.push_back({b.patch, "slip", {}, 0.0, nullptr});
+      gas.turbulence_boundaries.push_back({b.patch, "symmetry"});
+      gas.thermal_boundaries.push_back({b.patch, "adiabatic", 0.0});
+    }
+  }
+  // The gas starts with the inlet's turbulence everywhere.
+  for (const auto& t : gas.turbulence_boundaries) {
+    if (t.type == "inlet") {
+      gas.initial_turbulence = cfd::inlet_turbulence(t.speed, t.intensity, t.length_scale);
+    }
+  }
+
+  s.coupling.dem_steps = static_cast<int>(c.coupling.dem_steps);
+  s.coupling.void_fraction = {c.particles.diameter, c.coupling.void_fraction_min,
+                              static_cast<int>(c.coupling.sample_points)};
+  s.coupling.models = {&coupling::drag_model(c.coupling.drag),
+                       &coupling::nusselt_model(c.coupling.heat_transfer)};
+  s.coupling.gravity = c.gravity;
+  s.gas = std::move(gas);
+
+  if (c.tube) {
+    const config::TubeConfig& t = *c.tube;
+    const auto gb = std::find_if(g.boundaries.begin(), g.boundaries.end(),
+                                 [&](const auto& b) { return b.patch == t.patch; });
+    if (gb == g.boundaries.end() || gb->type != "wall" || gb->temperature <= 0) {
+      throw InputError(fmt::format(
+          "{}: tube.patch: '{}' must be a gas wall at a fixed temperature (gas.boundaries item "
+          "with patch: {}, type: wall, temperature: ...)",
+          where, t.patch, t.patch));
+    }
+    const auto dw = std::find_if(c.walls.begin(), c.walls.end(),
+                                 [&](const auto& w) { return w.patch == t.patch; });
+    if (dw == c.walls.end() || dw->adiabatic || dw->temperature != gb->temperature) {
+      throw InputError(fmt::format(
+          "{}: tube.patch: '{}' must also be a DEM wall with thermal: fixed and the same "
+          "temperature as its gas condition ({} K)",
+          where, t.patch, gb->temperature));
+    }
+    s.tube_temperature = gb->temperature;
+  }
+}
+
+}  // namespace
 
 CaseSetup prepare_case(const std::filesystem::path& case_file) {
   CaseSetup s;
@@ -93,6 +218,8 @@ CaseSetup prepare_case(const std::filesystem::path& case_file) {
         "step: {:.4g} s",
         where, c.dem.time_step, 10 * dt_max, lightest, c.contact.normal_stiffness, dt_max));
   }
+
+  if (c.gas) prepare_gas(s, where);
 
   if (c.fill) {
     // The insertion region must overlap the domain.

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "config/case_config.hpp"
+#include "coupling/coupled_solver.hpp"
 #include "dem/dem_solver.hpp"
 #include "dem/insertion.hpp"
 #include "mesh/mesh.hpp"
@@ -23,6 +24,11 @@ struct CaseSetup {
   dem::DemSettings settings;
   dem::ContactParameters contact;
   dem::ParticleMaterial material;
+  // The gas phase and its coupling, when the case has a gas block.
+  std::optional<coupling::GasPhase> gas;
+  coupling::CouplingSettings coupling;
+  // The tube's temperature (its gas boundary's), when the case has a tube block.
+  double tube_temperature = 0;
 };
 
 CaseSetup prepare_case(const std::filesystem::path& case_file);

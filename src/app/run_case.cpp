@@ -13,7 +13,9 @@
 #include <optional>
 #include <sstream>
 
+#include "app/gas_run.hpp"
 #include "app/run_control.hpp"
+#include "app/snapshot_series.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/timer.hpp"
@@ -64,43 +66,6 @@ std::shared_ptr<spdlog::logger> make_logger(const fs::path& folder, bool append)
   log->flush_on(spdlog::level::info);
   return log;
 }
-
-// Particle snapshots on the case's schedule, listed in particles.pvd as they complete.
-class SnapshotWriter {
- public:
-  SnapshotWriter(const fs::path& folder, double interval)
-      : folder_(folder), interval_(interval), series_(folder / "particles.pvd") {}
-  // Goes on with an earlier run's series: entries after `time` (written after the checkpoint)
-  // are dropped, the next file number and due time are the checkpoint's.
-  SnapshotWriter(const fs::path& folder, double interval, double time, int count, double next)
-      : folder_(folder),
-        interval_(interval),
-        next_(next),
-        count_(count),
-        series_(io::PvdSeries::resume(folder / "particles.pvd")) {
-    series_.drop_after(time);
-  }
-
-  void maybe_write(const dem::DemSolver& s) {
-    if (interval_ <= 0 || s.time() + 0.5 * s.settings().time_step < next_) return;
-    write(s);
-    next_ = (std::floor(s.time() / interval_ + 1e-9) + 1) * interval_;
-  }
-  void write(const dem::DemSolver& s) {
-    const fs::path rel = fs::path("particles") / fmt::format("particles_{:06d}.vtp", count_++);
-    io::write_particles_vtp(folder_ / rel, s.particles(), s.time());
-    series_.add(s.time(), rel);
-  }
-  [[nodiscard]] int count() const { return count_; }
-  [[nodiscard]] double next() const { return next_; }
-
- private:
-  fs::path folder_;
-  double interval_;
-  double next_ = 0;
-  int count_ = 0;
-  io::PvdSeries series_;
-};
 
 // A stop request while the bed is being filled: there is no checkpoint of a fill.
 struct StopWhileFilling {};
@@ -181,6 +146,27 @@ std::optional<std::string> particle_problem(const dem::DemSolver& s, const mesh:
   return std::nullopt;
 }
 
+// What is wrong with the gas, or nothing: a non-finite velocity, pressure or temperature.
+std::optional<std::string> gas_problem(const coupling::CoupledSolver& s) {
+  const auto& u = s.flow().velocity();
+  const auto& p = s.flow().pressure();
+  const auto& t = s.gas_temperature();
+  const mesh::Mesh& m = s.flow().mesh();
+  for (std::size_t c = 0; c < u.size(); ++c) {
+    if (!std::isfinite(u[c][0]) || !std::isfinite(u[c][1]) || !std::isfinite(p[c]) ||
+        !std::isfinite(t[c])) {
+      return fmt::format(
+          "the gas has a non-finite state in cell {} at ({:.6g}, {:.6g}) m, t = {:.6g} s (step "
+          "{}): velocity ({:.6g}, {:.6g}) m/s, pressure {:.6g} Pa, temperature {:.6g} K; likely "
+          "causes: a gas step too large for the mesh, drag too stiff for the step "
+          "(coupling.dem_steps), or a boundary condition that lets mass in without an outlet",
+          c, m.cell_centres[c][0], m.cell_centres[c][1], s.time(), s.dem().step_count(), u[c][0],
+          u[c][1], p[c], t[c]);
+    }
+  }
+  return std::nullopt;
+}
+
 // A state of the run, complete enough to be written as a checkpoint later.
 struct SavedState {
   dem::ParticleStore2 particles;
@@ -249,7 +235,12 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
   const double dt = c.dem.time_step;
   io::CheckpointState state;
   std::optional<dem::DemSolver> solver_slot;
-  std::optional<SnapshotWriter> snapshot_slot;
+  std::optional<SnapshotSeries> snapshot_slot;
+  const auto particle_snapshots = [&](const dem::DemSolver& s) {
+    return SnapshotSeries(
+        out, "particles", "vtp", c.output.particles_interval,
+        [&s](const fs::path& file, double t) { io::write_particles_vtp(file, s.particles(), t); });
+  };
 
   if (resuming) {
     io::RestartData& r = ck->restart;
@@ -261,8 +252,9 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
     solver_slot.emplace(make_solver(setup, std::move(init)));
     solver_slot->set_step_count(r.info.step);
     state = ck->state;
-    snapshot_slot.emplace(out, c.output.particles_interval, r.info.time,
-                          static_cast<int>(state.snapshot_count), state.next_snapshot_time);
+    snapshot_slot.emplace(particle_snapshots(*solver_slot));
+    snapshot_slot->resume(r.info.time, static_cast<int>(state.snapshot_count),
+                          state.next_snapshot_time);
     // Checkpoints after the one resumed from belong to a future this run replaces.
     for (const fs::path& p : io::list_checkpoints(out)) {
       if (io::checkpoint_step(p) > r.info.step) {
@@ -278,11 +270,11 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
     log->info("{} particles {}", init.particles.size(),
               c.fill ? "inserted at random" : "read from " + c.restart.read.string());
     solver_slot.emplace(make_solver(setup, std::move(init)));
-    snapshot_slot.emplace(out, c.output.particles_interval);
-    snapshot_slot->maybe_write(*solver_slot);
+    snapshot_slot.emplace(particle_snapshots(*solver_slot));
+    snapshot_slot->maybe_write(solver_slot->time(), dt);
   }
   dem::DemSolver& solver = *solver_slot;
-  SnapshotWriter& snapshots = *snapshot_slot;
+  SnapshotSeries& snapshots = *snapshot_slot;
 
   if (c.fill && !resuming) {
     double last_log = -1;
@@ -290,7 +282,7 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
     try {
       result = dem::settle(solver, c.fill->settle_kinetic_energy, c.fill->max_time, 100,
                            [&](const dem::SettleResult& r) {
-                             snapshots.maybe_write(solver);
+                             snapshots.maybe_write(solver.time(), dt);
                              const Request q = control.poll(true);
                              if (q == Request::stop) throw StopWhileFilling{};
                              if (q == Request::save_state) {
@@ -332,19 +324,37 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
   }
   if (!resuming) state.run_start_time = solver.time();
 
-  // The run phase, resumable from any checkpoint.
+  // The run phase, resumable from any checkpoint. With gas, the loop takes gas steps of n DEM
+  // steps; every count below is in DEM steps and a multiple of n.
   const std::string case_text = config::resolved_yaml(c);
-  const auto steps = static_cast<std::int64_t>(std::llround(c.run.end_time / dt));
+  const std::int64_t n = c.gas ? c.coupling.dem_steps : 1;
+  const auto whole = [&](double seconds) {
+    return n * static_cast<std::int64_t>(std::llround(seconds / (dt * static_cast<double>(n))));
+  };
+  const std::int64_t steps = whole(c.run.end_time);
   const std::int64_t until_step =
-      options.until >= 0
-          ? std::min(steps, static_cast<std::int64_t>(std::llround(options.until / dt)))
-          : steps;
+      options.until >= 0 ? std::min(steps, whole(options.until)) : steps;
   const std::int64_t checkpoint_every =
-      c.checkpoint.interval > 0
-          ? std::max<std::int64_t>(1, std::llround(c.checkpoint.interval / dt))
-          : 0;
-  const std::int64_t log_every = std::max<std::int64_t>(1, steps / 20);
+      c.checkpoint.interval > 0 ? std::max(n, whole(c.checkpoint.interval)) : 0;
+  const std::int64_t log_every = std::max(n, whole(c.run.end_time / 20));
+  // Whether step k is the first at or after a multiple of `every`.
+  const auto reached = [n](std::int64_t k, std::int64_t every) {
+    return every > 0 && k / every != (k - n) / every;
+  };
   const mesh::BoundingBox& box = setup.mesh.bounding_box();
+  std::optional<GasRun> gas;
+  if (c.gas) {
+    try {
+      gas.emplace(setup, solver, out, state.run_start_time,
+                  resuming ? &ck->restart.extras : nullptr, solver.time());
+    } catch (const InputError& e) {
+      if (!resuming) throw;
+      throw InputError(fmt::format("{}: {}", options.restart.string(), e.what()));
+    }
+    log->info("gas: {} cells, step {:g} s ({} DEM steps), {} outer iterations, turbulence {}",
+              setup.mesh.n_cells(), gas->solver().time_step(), n, c.gas->outer_iterations,
+              c.gas->turbulence);
+  }
   if (resuming && state.run_step >= until_step) {
     throw InputError(fmt::format(
         "{}: the checkpoint is at {:.6g} s of the run phase, {}: nothing to resume",
@@ -356,10 +366,12 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
   const auto capture = [&]() {
     state.snapshot_count = snapshots.count();
     state.next_snapshot_time = snapshots.next();
-    return SavedState{solver.particles(),
-                      {solver.time(), solver.step_count(), c.name, case_text},
-                      io::resume_extras(solver),
-                      state};
+    SavedState saved{solver.particles(),
+                     {solver.time(), solver.step_count(), c.name, case_text},
+                     io::resume_extras(solver),
+                     state};
+    if (gas) gas->save(saved.extras);
+    return saved;
   };
   std::int64_t last_checkpoint_step = resuming ? solver.step_count() : -1;
   const auto save = [&](const SavedState& s) {
@@ -429,28 +441,36 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
   if (const auto problem = particle_problem(solver, box, c.run.max_speed)) fail(*problem);
   last_good = capture();
   int exit_code = 0;
-  for (std::int64_t k = state.run_step + 1; k <= until_step; ++k) {
+  for (std::int64_t k = state.run_step + n; k <= until_step; k += n) {
     try {
-      solver.step();
+      if (gas) {
+        gas->step();
+      } else {
+        solver.step();
+      }
     } catch (const RunError& e) {
       clear_progress();
-      fail(e.what());
+      fail(fmt::format("{} (at t = {:.6g} s, step {})", e.what(), solver.time(),
+                       solver.step_count()));
     }
     state.run_step = k;
-    snapshots.maybe_write(solver);
-    const Request request = control.poll(k % control_files_every == 0);
-    const bool scheduled = checkpoint_every > 0 && k % checkpoint_every == 0;
+    snapshots.maybe_write(solver.time(), dt);
+    const Request request = control.poll(reached(k, control_files_every));
+    const bool scheduled = reached(k, checkpoint_every);
     const bool last = k == until_step;
     const bool checkpoint = scheduled || last || request != Request::none;
-    if (checkpoint || k % health_every == 0) {
-      if (const auto problem = particle_problem(solver, box, c.run.max_speed)) {
+    if (checkpoint || reached(k, health_every)) {
+      std::optional<std::string> problem = particle_problem(solver, box, c.run.max_speed);
+      if (!problem && gas) problem = gas_problem(gas->solver());
+      if (problem) {
         clear_progress();
         fail(*problem);
       }
-      if (checkpoint || k % good_state_every == 0) last_good = capture();
+      if (checkpoint || reached(k, good_state_every)) last_good = capture();
     }
     if (checkpoint) {
       const fs::path path = save(*last_good);
+      if (gas) gas->write_profile();
       // The lists are rebuilt at the next step, as a run resumed from this checkpoint does.
       solver.particles_changed();
       if (request != Request::none) {
@@ -470,22 +490,24 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
         break;
       }
     }
-    if (k % log_every == 0) {
+    if (reached(k, log_every)) {
       clear_progress();
       log->info("t = {:.4f} s ({:.0f}%), {} contacts, {} wall contacts", solver.time(),
                 100.0 * static_cast<double>(k) / static_cast<double>(steps),
                 solver.statistics().particle_contacts, solver.statistics().wall_contacts);
+      if (gas) log->info("{}", gas->log_line());
     }
     progress(k);
   }
   clear_progress();
   if (exit_code == exit_stopped) return exit_code;
   const double run_seconds = run_clock.seconds();
-  snapshots.write(solver);
+  snapshots.write(solver.time());
+  if (gas) gas->finish();
 
-  const double n = static_cast<double>(solver.particles().size());
+  const double particles = static_cast<double>(solver.particles().size());
   const double done_steps = static_cast<double>(until_step - first_step);
-  const double rate = done_steps > 0 ? n * done_steps / run_seconds : 0.0;
+  const double rate = done_steps > 0 ? particles * done_steps / run_seconds : 0.0;
   std::string walls_json;
   for (std::size_t w = 0; w < setup.walls.walls.size(); ++w) {
     walls_json += fmt::format("{}    \"{}\": {:.9g}", w ? ",\n" : "", setup.walls.walls[w].name,
@@ -498,10 +520,11 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
         "  \"wall_seconds\": {:.6g},\n  \"threads\": {},\n"
         "  \"particle_steps_per_second\": {:.6g},\n  \"neighbour_rebuilds\": {},\n"
         "  \"resumed\": {},\n"
-        "  \"wall_heat_rate_into_particles_W\": {{\n{}\n  }}\n}}\n",
+        "  \"wall_heat_rate_into_particles_W\": {{\n{}\n  }}{}\n}}\n",
         c.name, solver.particles().size(), solver.time(), solver.step_count(), state.settle_time,
         state.settle_mean_kinetic_energy, wall_clock.seconds(), omp_get_max_threads(), rate,
-        solver.statistics().rebuilds, resuming ? "true" : "false", walls_json);
+        solver.statistics().rebuilds, resuming ? "true" : "false", walls_json,
+        gas ? ",\n" + gas->summary_json() : std::string());
   });
   log->info(
       "done: t = {:.4f} s, {} steps in {:.1f} s; {:.3g} particle-steps/s over the run "

@@ -94,7 +94,7 @@ double ScalarTransport::iterate(const ScalarEquationTerms& t) {
   pattern_.fill(system_, matrix_);
   Vector x = Eigen::Map<const Vector>(phi_.data(), m.n_cells());
   const Vector b = Eigen::Map<const Vector>(system_.source.data(), m.n_cells());
-  solver_->solve(matrix_, b, x, "scalar transport");
+  solver_->solve(matrix_, b, x, settings_.name);
   Eigen::Map<Vector>(phi_.data(), m.n_cells()) = x;
   update_boundary();
   return residual;

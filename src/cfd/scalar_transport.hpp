@@ -23,6 +23,7 @@ struct ScalarTransportSettings {
   std::string convection = "linear_upwind";
   LinearSolverSettings solver{"bicgstab_ilu", 1e-10, 1000};
   double relaxation = 1.0;
+  const char* name = "scalar transport";  // of the equation, for messages (a literal)
 };
 
 // Inputs of one assembly; empty spans mean "absent" (no convection, no source, steady).

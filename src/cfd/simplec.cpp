@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "cfd/discretisation.hpp"
+#include "cfd/face_gather.hpp"
 #include "cfd/scalar_transport.hpp"
 #include "core/error.hpp"
 
@@ -35,6 +36,28 @@ Vec3 interpolate_corrected(const mesh::Mesh& m, std::span<const Vec3> v,
     value[k] += dot(grad[k][p] * w + grad[k][n] * (1.0 - w), offset);
   }
   return value;
+}
+
+// face = linear interpolation of cell (fields.hpp's interpolate) into an existing array.
+void interpolate_into(const mesh::Mesh& m, std::span<const double> cell, std::span<double> face) {
+  const int ni = m.n_internal_faces();
+  const int nf = m.n_faces();
+#pragma omp parallel for schedule(static)
+  for (int f = 0; f < nf; ++f) {
+    if (f < ni) {
+      const double w = m.face_weights[f];
+      face[f] = w * cell[m.owner[f]] + (1.0 - w) * cell[m.neighbour[f]];
+    } else {
+      face[f] = cell[m.owner[f]];
+    }
+  }
+}
+
+// out = component k of v (fields.hpp's component) into an existing array.
+void component_into(std::span<const Vec3> v, int k, std::span<double> out) {
+  const auto n = static_cast<std::ptrdiff_t>(v.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) out[i] = v[i][k];
 }
 
 }  // namespace
@@ -84,6 +107,29 @@ FlowSolver::FlowSolver(const mesh::Mesh& m, FluidProperties fluid,
   velocity_gradient_ = std::make_unique<LeastSquaresGradient>(m, std::move(use_u));
   pressure_gradient_ = std::make_unique<LeastSquaresGradient>(m, std::move(use_p));
   pressure_boundary();
+  work_.resize(m);
+  balance_.resize(m.n_cells());
+}
+
+void FlowSolver::Workspace::resize(const mesh::Mesh& m) {
+  const auto nc = static_cast<std::size_t>(m.n_cells());
+  const auto nf = static_cast<std::size_t>(m.n_faces());
+  for (FaceScalarField* f : {&alpha_f, &alpha_old_f, &gamma, &gamma_p, &phi_hbya, &face_term,
+                             &pressure_flux, &flux_prev}) {
+    f->resize(nf);
+  }
+  for (CellScalarField* c : {&rho_alpha, &rho_alpha_old, &off, &a, &sum_off, &r_au, &r_atu,
+                             &ddt_coefficient, &divergence, &s_k, &u_old_k}) {
+    c->resize(nc);
+  }
+  for (int k = 0; k < 3; ++k) {
+    uk[k].resize(nc);
+    diag[k].resize(nc);
+    h[k].resize(nc);
+    grad_u[k].resize(nc);
+  }
+  for (CellVectorField* v : {&grad_p_old, &grad_p, &grad_p_new, &hbya}) v->resize(nc);
+  system = LinearSystem(m);
 }
 
 void FlowSolver::velocity_boundary(int k) {
@@ -152,55 +198,64 @@ FlowIterationReport FlowSolver::iterate(double time_step) {
   const mesh::Mesh& m = *mesh_;
   const int nc = m.n_cells();
   const int ni = m.n_internal_faces();
+  const int nf = m.n_faces();
   const int dim = m.dimension;
   const double rho = fluid_.density;
   const double lambda = settings_.velocity_relaxation;
   const bool transient = time_step > 0.0;
   time_step_ = time_step;
   FlowIterationReport report;
+  Workspace& work = work_;
 
   // Face void fraction and effective viscosity alpha mu_eff (Eq. 19).
-  const FaceScalarField alpha_f = interpolate(m, alpha_);
-  const FaceScalarField alpha_old_f = interpolate(m, alpha_old_);
-  FaceScalarField gamma(m.n_faces());
-  for (int f = 0; f < m.n_faces(); ++f) gamma[f] = alpha_f[f] * mu_eff_[f];
-  CellScalarField rho_alpha(nc), rho_alpha_old(nc);
+  interpolate_into(m, alpha_, work.alpha_f);
+  interpolate_into(m, alpha_old_, work.alpha_old_f);
+  const FaceScalarField& alpha_f = work.alpha_f;
+  const FaceScalarField& alpha_old_f = work.alpha_old_f;
+  FaceScalarField& gamma = work.gamma;
+#pragma omp parallel for schedule(static)
+  for (int f = 0; f < nf; ++f) gamma[f] = alpha_f[f] * mu_eff_[f];
+  CellScalarField& rho_alpha = work.rho_alpha;
+  CellScalarField& rho_alpha_old = work.rho_alpha_old;
+#pragma omp parallel for schedule(static)
   for (int c = 0; c < nc; ++c) {
     rho_alpha[c] = rho * alpha_[c];
     rho_alpha_old[c] = rho * alpha_old_[c];
   }
 
   // Gradients of the old iterate.
-  std::array<CellScalarField, 3> uk;
-  std::array<CellVectorField, 3> grad_u;
+  std::array<CellScalarField, 3>& uk = work.uk;
+  std::array<CellVectorField, 3>& grad_u = work.grad_u;
   for (int k = 0; k < dim; ++k) {
     velocity_boundary(k);
-    uk[k] = component(u_, k);
-    grad_u[k] = velocity_gradient_->compute(uk[k], velocity_bc_[k].face_values(m, uk[k]));
+    component_into(u_, k, uk[k]);
+    velocity_gradient_->compute(uk[k], velocity_bc_[k].face_values(m, uk[k]), grad_u[k]);
   }
-  const CellVectorField grad_p_old =
-      pressure_gradient_->compute(p_, pressure_bc_.face_values(m, p_));
-  const CellVectorField u_prev = u_;
-  const FaceScalarField flux_prev = flux_;
+  CellVectorField& grad_p_old = work.grad_p_old;
+  pressure_gradient_->compute(p_, pressure_bc_.face_values(m, p_), grad_p_old);
+  const CellVectorField& u_prev = work.u_prev = u_;
+  const FaceScalarField& flux_prev = work.flux_prev = flux_;
 
   // 1. Momentum predictor, component by component.
-  LinearSystem system(m);
-  std::array<std::vector<double>, 3> diag, h;
-  std::vector<double> upper, lower;
-  std::vector<double> off(nc);
+  LinearSystem& system = work.system;
+  std::array<std::vector<double>, 3>& diag = work.diag;
+  std::array<std::vector<double>, 3>& h = work.h;
+  std::vector<double>& off = work.off;
   for (int k = 0; k < dim; ++k) {
     system.clear();
     add_convection(m, flux_, velocity_bc_[k], *scheme_, uk[k], grad_u[k], system);
     add_diffusion(m, gamma, velocity_bc_[k], grad_u[k], system);
     if (transient) {
-      const CellScalarField u_old_k = component(u_old_, k);
-      add_euler_ddt(m, rho_alpha, rho_alpha_old, u_old_k, time_step, system);
+      component_into(u_old_, k, work.u_old_k);
+      add_euler_ddt(m, rho_alpha, rho_alpha_old, work.u_old_k, time_step, system);
     }
-    const CellScalarField s_k = component(source_explicit_, k);
-    add_source(m, s_k, source_implicit_, system);
+    component_into(source_explicit_, k, work.s_k);
+    add_source(m, work.s_k, source_implicit_, system);
     // div(alpha mu (grad u)^T), explicit: sum_f gamma_f (grad u)^T_f . S_f, component k is
     // sum_j (d u_j / d x_k)_f S_j.
-    for (int f = 0; f < m.n_faces(); ++f) {
+    FaceScalarField& term = work.face_term;
+#pragma omp parallel for schedule(static)
+    for (int f = 0; f < nf; ++f) {
       const Vec3& s = m.face_area_vectors[f];
       double t = 0.0;
       for (int j = 0; j < dim; ++j) {
@@ -209,42 +264,52 @@ FlowIterationReport FlowSolver::iterate(double time_step) {
                               : grad_u[j][m.owner[f]];
         t += g[k] * s[j];
       }
-      t *= gamma[f];
-      system.source[m.owner[f]] += t;
-      if (f < ni) system.source[m.neighbour[f]] -= t;
+      term[f] = t * gamma[f];
     }
+    detail::gather_faces<double>(
+        m, system.source, [&](int f) { return term[f]; }, [&](int f) { return -term[f]; });
     relax(lambda, uk[k], system);
     diag[k] = system.diag;
     h[k] = system.source;  // without the pressure gradient
+#pragma omp parallel for schedule(static)
     for (int c = 0; c < nc; ++c) system.source[c] -= m.cell_volumes[c] * grad_p_old[c][k];
     report.momentum_residual =
         std::max(report.momentum_residual, system.normalised_residual(m, uk[k]));
     pattern_.fill(system, matrix_);
-    Vector x = Eigen::Map<const Vector>(uk[k].data(), nc);
-    const Vector b = Eigen::Map<const Vector>(system.source.data(), nc);
-    report.momentum_iterations += momentum_solver_->solve(matrix_, b, x, "momentum").iterations;
-    Eigen::Map<Vector>(uk[k].data(), nc) = x;
+    work.x = Eigen::Map<const Vector>(uk[k].data(), nc);
+    work.b = Eigen::Map<const Vector>(system.source.data(), nc);
+    report.momentum_iterations +=
+        momentum_solver_->solve(matrix_, work.b, work.x, "momentum").iterations;
+    Eigen::Map<Vector>(uk[k].data(), nc) = work.x;
     // H(u*) = b - sum_N a_N u*_N.
     system.multiply_off_diagonal(m, uk[k], off);
+#pragma omp parallel for schedule(static)
     for (int c = 0; c < nc; ++c) h[k][c] -= off[c];
     if (k == 0) {
-      upper = system.upper;
-      lower = system.lower;
+      work.upper = system.upper;
+      work.lower = system.lower;
     }
   }
 
   // 2. HbyA with one diagonal for all components (the component differences of the boundary
   // coefficients move into H), rAU = V / a_P and the SIMPLEC rAtU = V / (a_P - sum |a_N|).
-  std::vector<double> a(nc, 0.0), sum_off(nc, 0.0), r_au(nc), r_atu(nc);
-  for (int k = 0; k < dim; ++k) {
-    for (int c = 0; c < nc; ++c) a[c] += diag[k][c] / dim;
+  std::vector<double>& a = work.a;
+  std::vector<double>& sum_off = work.sum_off;
+  std::vector<double>& r_au = work.r_au;
+  std::vector<double>& r_atu = work.r_atu;
+  std::ranges::fill(sum_off, 0.0);
+  {
+    const double* upper = work.upper.data();
+    const double* lower = work.lower.data();
+    detail::gather_faces<double>(
+        m, sum_off, [&](int f) { return f < ni ? upper[f] : 0.0; },
+        [&](int f) { return lower[f]; });
   }
-  for (int f = 0; f < ni; ++f) {
-    sum_off[m.owner[f]] += upper[f];
-    sum_off[m.neighbour[f]] += lower[f];
-  }
-  CellVectorField hbya(nc);
+  CellVectorField& hbya = work.hbya;
+#pragma omp parallel for schedule(static)
   for (int c = 0; c < nc; ++c) {
+    a[c] = 0.0;
+    for (int k = 0; k < dim; ++k) a[c] += diag[k][c] / dim;
     r_au[c] = m.cell_volumes[c] / a[c];
     const double a_t = a[c] + sum_off[c];  // a_P - sum |a_N| (the a_N are negative)
     r_atu[c] = a_t > 1e-12 * a[c] ? m.cell_volumes[c] / a_t : r_au[c];
@@ -258,27 +323,35 @@ FlowIterationReport FlowSolver::iterate(double time_step) {
   // velocity: the gradient of u, not of HbyA, so that the rAtU grad p part of HbyA cancels the
   // pressure term of the flux exactly as in the plain Rhie-Chow form (a uniform flow with a
   // linear pressure stays exact on any mesh).
-  FaceScalarField phi_hbya(m.n_faces());
-  std::vector<double> ddt_coefficient;
+  FaceScalarField& phi_hbya = work.phi_hbya;
+  std::vector<double>& ddt_coefficient = work.ddt_coefficient;
   if (transient) {
-    ddt_coefficient.resize(nc);
+#pragma omp parallel for schedule(static)
     for (int c = 0; c < nc; ++c) {
       ddt_coefficient[c] = rho_alpha_old[c] * m.cell_volumes[c] / (time_step * a[c]);
     }
   }
+#pragma omp parallel for schedule(static)
   for (int f = 0; f < ni; ++f) {
     const Vec3& s = m.face_area_vectors[f];
     const double ra = rho * alpha_f[f];
     double value = ra * dot(interpolate_corrected(m, hbya, grad_u, dim, f), s);
     // Majumdar (1988): the converged flux must not depend on the relaxation factor.
-    value += (1.0 - lambda) *
-             (flux_prev[f] - ra * dot(interpolate_corrected(m, u_prev, grad_u, dim, f), s));
+    if (lambda < 1.0) {
+      value += (1.0 - lambda) *
+               (flux_prev[f] - ra * dot(interpolate_corrected(m, u_prev, grad_u, dim, f), s));
+    }
     if (transient) {
       const double w = m.face_weights[f];
       const double c_f =
           w * ddt_coefficient[m.owner[f]] + (1.0 - w) * ddt_coefficient[m.neighbour[f]];
       const double u_old_n = flux_old_[f] / (rho * alpha_old_f[f]);
-      value += ra * c_f * (u_old_n - dot(interpolate_vector(m, u_old_, f), s));
+      const double correction = u_old_n - dot(interpolate_vector(m, u_old_, f), s);
+      // Limited as OpenFOAM's ddtCouplingCoeff: where the old face flux and the old cell
+      // velocities disagree strongly, the correction would decouple them at small steps.
+      const double coupling =
+          1.0 - std::min(std::abs(correction) / (std::abs(u_old_n) + 1e-300), 1.0);
+      value += ra * c_f * coupling * correction;
     }
     phi_hbya[f] = value;
   }
@@ -293,24 +366,32 @@ FlowIterationReport FlowSolver::iterate(double time_step) {
   }
 
   // 4. Pressure equation. Laplacian coefficient alpha_f rho rAtU_f.
-  FaceScalarField gamma_p = interpolate(m, r_atu);
-  for (int f = 0; f < m.n_faces(); ++f) gamma_p[f] *= rho * alpha_f[f];
-  std::vector<double> divergence(nc, 0.0);
-  for (int f = 0; f < m.n_faces(); ++f) {
-    divergence[m.owner[f]] += phi_hbya[f];
-    if (f < ni) divergence[m.neighbour[f]] -= phi_hbya[f];
-  }
+  FaceScalarField& gamma_p = work.gamma_p;
+  interpolate_into(m, r_atu, gamma_p);
+#pragma omp parallel for schedule(static)
+  for (int f = 0; f < nf; ++f) gamma_p[f] *= rho * alpha_f[f];
+  std::vector<double>& divergence = work.divergence;
+  std::ranges::fill(divergence, 0.0);
+  detail::gather_faces<double>(
+      m, divergence, [&](int f) { return phi_hbya[f]; }, [&](int f) { return -phi_hbya[f]; });
   if (transient) {
+#pragma omp parallel for schedule(static)
     for (int c = 0; c < nc; ++c) {
       divergence[c] += m.cell_volumes[c] * (rho_alpha[c] - rho_alpha_old[c]) / time_step;
     }
   }
-  const CellScalarField p_prev = p_;
-  CellVectorField grad_p;
+  if (settings_.pressure_relaxation < 1.0) work.p_prev = p_;
+  CellVectorField& grad_p = work.grad_p;
   for (int corrector = 0; corrector <= settings_.non_orthogonal_correctors; ++corrector) {
-    grad_p = pressure_gradient_->compute(p_, pressure_bc_.face_values(m, p_));
+    // The first corrector sees the pressure of the start of the iteration: grad_p_old.
+    if (corrector == 0) {
+      grad_p = grad_p_old;
+    } else {
+      pressure_gradient_->compute(p_, pressure_bc_.face_values(m, p_), grad_p);
+    }
     system.clear();
     add_diffusion(m, gamma_p, pressure_bc_, grad_p, system);
+#pragma omp parallel for schedule(static)
     for (int c = 0; c < nc; ++c) system.source[c] -= divergence[c];
     if (!pressure_fixed_somewhere_) {
       // Fix the level in cell 0 (OpenFOAM's setReference); harmless to continuity because the
@@ -320,26 +401,29 @@ FlowIterationReport FlowSolver::iterate(double time_step) {
     }
     if (corrector == 0) report.pressure_residual = system.normalised_residual(m, p_);
     pattern_.fill(system, matrix_);
-    Vector x = Eigen::Map<const Vector>(p_.data(), nc);
-    const Vector b = Eigen::Map<const Vector>(system.source.data(), nc);
-    report.pressure_iterations += pressure_solver_->solve(matrix_, b, x, "pressure").iterations;
-    Eigen::Map<Vector>(p_.data(), nc) = x;
+    work.x = Eigen::Map<const Vector>(p_.data(), nc);
+    work.b = Eigen::Map<const Vector>(system.source.data(), nc);
+    report.pressure_iterations +=
+        pressure_solver_->solve(matrix_, work.b, work.x, "pressure").iterations;
+    Eigen::Map<Vector>(p_.data(), nc) = work.x;
   }
   // Mass fluxes from the pressure matrix's own face coefficients (with the gradient used in the
   // last assembly), so that the cell balances are the pressure equation's residual.
-  FaceScalarField pressure_flux(m.n_faces());
+  FaceScalarField& pressure_flux = work.pressure_flux;
   diffusive_flux(m, gamma_p, pressure_bc_, p_, grad_p, pressure_flux);
-  for (int f = 0; f < m.n_faces(); ++f) flux_[f] = phi_hbya[f] - pressure_flux[f];
+#pragma omp parallel for schedule(static)
+  for (int f = 0; f < nf; ++f) flux_[f] = phi_hbya[f] - pressure_flux[f];
 
   if (settings_.pressure_relaxation < 1.0) {
     for (int c = 0; c < nc; ++c) {
-      p_[c] = p_prev[c] + settings_.pressure_relaxation * (p_[c] - p_prev[c]);
+      p_[c] = work.p_prev[c] + settings_.pressure_relaxation * (p_[c] - work.p_prev[c]);
     }
   }
 
   // 5. Velocity correction.
-  const CellVectorField grad_p_new =
-      pressure_gradient_->compute(p_, pressure_bc_.face_values(m, p_));
+  CellVectorField& grad_p_new = work.grad_p_new;
+  pressure_gradient_->compute(p_, pressure_bc_.face_values(m, p_), grad_p_new);
+#pragma omp parallel for schedule(static)
   for (int c = 0; c < nc; ++c) {
     for (int k = 0; k < dim; ++k) u_[c][k] = hbya[c][k] - r_atu[c] * grad_p_new[c][k];
   }
@@ -350,15 +434,17 @@ FlowIterationReport FlowSolver::iterate(double time_step) {
 
 double FlowSolver::continuity_error() const {
   const mesh::Mesh& m = *mesh_;
-  std::vector<double> balance(m.n_cells(), 0.0);
+  const int nc = m.n_cells();
+  // The cell balances by a gather (no allocation: the workspace's divergence is free again),
+  // then the sums in a fixed order.
+  std::vector<double>& balance = balance_;
+  std::ranges::fill(balance, 0.0);
+  detail::gather_faces<double>(
+      m, balance, [&](int f) { return flux_[f]; }, [&](int f) { return -flux_[f]; });
   double total = 0.0;
-  for (int f = 0; f < m.n_faces(); ++f) {
-    balance[m.owner[f]] += flux_[f];
-    if (f < m.n_internal_faces()) balance[m.neighbour[f]] -= flux_[f];
-    total += std::abs(flux_[f]);
-  }
+  for (int f = 0; f < m.n_faces(); ++f) total += std::abs(flux_[f]);
   if (time_step_ > 0.0) {
-    for (int c = 0; c < m.n_cells(); ++c) {
+    for (int c = 0; c < nc; ++c) {
       const double accumulation =
           m.cell_volumes[c] * fluid_.density * (alpha_[c] - alpha_old_[c]) / time_step_;
       balance[c] += accumulation;

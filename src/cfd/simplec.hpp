@@ -35,6 +35,7 @@
 // term (pass it in S_explicit), no backflow treatment at pressure outlets, 2D meshes.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -87,6 +88,7 @@ class FlowSolver {
   [[nodiscard]] const FluidProperties& fluid() const { return fluid_; }
   [[nodiscard]] const CellVectorField& velocity() const { return u_; }
   [[nodiscard]] const CellScalarField& void_fraction() const { return alpha_; }
+  [[nodiscard]] const CellScalarField& pressure() const { return p_; }
   // Void fraction at the start of the step being taken (equal to void_fraction() when steady).
   [[nodiscard]] const CellScalarField& void_fraction_old() const { return alpha_old_; }
   // mu_eff on every face [Pa s] (Eq. 19's mu_eff = mu + mu_t); filled with mu at construction.
@@ -150,6 +152,23 @@ class FlowSolver {
   FaceScalarField mu_eff_;
   double time_step_ = 0.0;  // of the last iteration (0: steady)
   FlowIterationReport report_;
+
+  // Work arrays of iterate(), sized once from the mesh, so that an iteration allocates nothing.
+  struct Workspace {
+    FaceScalarField alpha_f, alpha_old_f, gamma, gamma_p, phi_hbya, face_term, pressure_flux,
+        flux_prev;
+    CellScalarField rho_alpha, rho_alpha_old, off, a, sum_off, r_au, r_atu, ddt_coefficient,
+        divergence, p_prev, s_k, u_old_k;
+    std::array<CellScalarField, 3> uk, diag, h;
+    std::array<CellVectorField, 3> grad_u;
+    CellVectorField grad_p_old, grad_p, grad_p_new, u_prev, hbya;
+    std::vector<double> upper, lower;
+    LinearSystem system;
+    Vector x, b;
+    void resize(const mesh::Mesh& m);
+  };
+  Workspace work_;
+  mutable std::vector<double> balance_;  // of continuity_error()
 };
 
 }  // namespace ember::cfd

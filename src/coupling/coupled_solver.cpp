@@ -3,8 +3,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 
 #include "core/error.hpp"
+#include "core/timer.hpp"
 
 namespace ember::coupling {
 
@@ -36,8 +38,7 @@ CoupledSolver::CoupledSolver(const mesh::Mesh& mesh, dem::DemSolver& dem, const 
   void_fraction_.compute(dem.particles());
   flow_->void_fraction() = void_fraction_.void_fraction();
   flow_->initialise_flux();
-  // mu_eff of the initial k and epsilon, before the first momentum equation.
-  turbulence_->correct(*flow_, 0.0);
+  // The first momentum equation takes mu_eff = mu; the turbulence model sets it after it.
   feature_heat_.assign(dem.feature_heat_rate().size(), 0.0);
 }
 
@@ -45,15 +46,58 @@ const std::vector<double>& CoupledSolver::gas_temperature() const {
   return energy_ ? energy_->temperature() : uniform_temperature_;
 }
 
+// The gas velocity the particles see: the cell's superficial velocity reconstructed from the
+// face mass fluxes of the last gas step, u_s = (sum_f S_f S_f^T / |S_f|)^-1 sum_f S_f F_f /
+// (rho |S_f|) (OpenFOAM's fvc::reconstruct), over the cell's void fraction. The cell-centre
+// velocity of the collocated SIMPLEC is not used: at a jump of the drag coefficient (the
+// surface of a bed) the Rhie-Chow flux smooths the pressure's kink, and the cell velocities
+// next to it are off by tens of percent while the face fluxes keep continuity exactly.
+void CoupledSolver::reconstruct_gas_velocity() {
+  const mesh::Mesh& m = *mesh_;
+  const auto nc = static_cast<std::size_t>(m.n_cells());
+  const int ni = m.n_internal_faces();
+  const auto& flux = flow_->mass_flux();
+  const auto& alpha = flow_->void_fraction();  // the one the fluxes were computed with
+  std::vector<std::array<double, 3>> tensor(nc, {0.0, 0.0, 0.0});  // xx, xy, yy
+  gas_velocity_.assign(nc, Vec2{});
+  const double rho = gas_.gas.density;
+  for (int f = 0; f < m.n_faces(); ++f) {
+    const Vec3& s = m.face_area_vectors[f];
+    const double area = m.face_areas[f];
+    // Owner and neighbour alike: the neighbour's outward S and F both change sign.
+    const std::array<double, 3> t{s[0] * s[0] / area, s[0] * s[1] / area, s[1] * s[1] / area};
+    const Vec2 r{{s[0] * flux[f] / (rho * area), s[1] * flux[f] / (rho * area)}};
+    for (int side = 0; side < (f < ni ? 2 : 1); ++side) {
+      const auto c = static_cast<std::size_t>(side == 0 ? m.owner[f] : m.neighbour[f]);
+      for (int k = 0; k < 3; ++k) tensor[c][k] += t[k];
+      gas_velocity_[c] += r;
+    }
+  }
+  for (std::size_t c = 0; c < nc; ++c) {
+    const auto& t = tensor[c];
+    const double det = t[0] * t[2] - t[1] * t[1];
+    const Vec2 r = gas_velocity_[c];
+    gas_velocity_[c] = Vec2{{(t[2] * r[0] - t[1] * r[1]) / det, (t[0] * r[1] - t[1] * r[0]) / det}};
+    gas_velocity_[c] = (1.0 / alpha[c]) * gas_velocity_[c];
+  }
+}
+
 void CoupledSolver::exchange_with_particles() {
   const auto nc = static_cast<std::size_t>(mesh_->n_cells());
-  gas_velocity_.resize(nc);
-  const auto& u = flow_->velocity();
-  for (std::size_t c = 0; c < nc; ++c) gas_velocity_[c] = {{u[c][0], u[c][1]}};
+  reconstruct_gas_velocity();
   dem::ParticleStore2& p = dem_->particles();
   exchange(*mesh_, locator_, settings_.models, gas_.gas, settings_.gravity,
            settings_.void_fraction.depth, gas_velocity_, gas_temperature(),
            void_fraction_.void_fraction(), p, sources_);
+  // The gas's implicit drag acts on its own cell velocity u: the explicit part takes
+  // beta (u^n - u_seen), so that at u = u^n the gas gets exactly minus the particles' force.
+  const auto& u = flow_->velocity();
+  cell_velocity_.resize(nc);
+  for (std::size_t c = 0; c < nc; ++c) {
+    cell_velocity_[c] = {{u[c][0], u[c][1]}};
+    sources_.momentum_explicit[c] +=
+        sources_.momentum_implicit[c] * (cell_velocity_[c] - gas_velocity_[c]);
+  }
   if (!energy_) {
     std::fill(p.external_heat_rate.begin(), p.external_heat_rate.end(), 0.0);
     std::fill(sources_.heat.begin(), sources_.heat.end(), 0.0);
@@ -68,8 +112,8 @@ void CoupledSolver::exchange_with_particles() {
   const double depth = settings_.void_fraction.depth;
   for (std::size_t c = 0; c < nc; ++c) {
     const double volume = mesh_->cell_volumes[c] * depth;
-    balance_.force_on_gas +=
-        volume * (sources_.momentum_explicit[c] - sources_.momentum_implicit[c] * gas_velocity_[c]);
+    balance_.force_on_gas += volume * (sources_.momentum_explicit[c] -
+                                       sources_.momentum_implicit[c] * cell_velocity_[c]);
     balance_.heat_to_gas += volume * sources_.heat[c];
   }
 }
@@ -101,8 +145,13 @@ void CoupledSolver::advance_gas() {
 }
 
 void CoupledSolver::step() {
+  Stopwatch clock;
   void_fraction_.compute(dem_->particles());
+  seconds_.locate_and_void_fraction += clock.seconds();
+  clock.restart();
   exchange_with_particles();
+  seconds_.exchange += clock.seconds();
+  clock.restart();
   std::fill(feature_heat_.begin(), feature_heat_.end(), 0.0);
   for (int s = 0; s < settings_.dem_steps; ++s) {
     dem_->step();
@@ -110,7 +159,10 @@ void CoupledSolver::step() {
     for (std::size_t f = 0; f < q.size(); ++f) feature_heat_[f] += q[f];
   }
   for (double& q : feature_heat_) q /= settings_.dem_steps;
+  seconds_.dem += clock.seconds();
+  clock.restart();
   advance_gas();
+  seconds_.gas += clock.seconds();
 }
 
 std::vector<double> CoupledSolver::wall_heat_flux() const {

@@ -10,6 +10,12 @@
 //      void fraction of 1, the sources of 2 and, optionally, gravity alpha rho_f g in Eq. 19.
 // The reaction of step 2 enters the gas semi-implicitly (explicit part plus beta u^(n+1)), so
 // stiff drag in a dense bed stays stable at the paper's step.
+// The gas velocity the particles see is the cell's superficial velocity reconstructed from the
+// face mass fluxes, over its void fraction, not SIMPLEC's cell-centre velocity, which is off by
+// tens of percent next to a jump of the drag (a bed's surface) while the fluxes are exact; the
+// gas's implicit term acts on its own cell velocity, with the difference in the explicit part,
+// so the two forces still balance to round-off (tests/verification/coupling: a packed bed's
+// pressure drop is within 1% of the Di Felice value instead of 17% below it).
 //
 // Usage: CoupledSolver s(mesh, dem, gas, settings); while (...) s.step();
 // Limitations: 2D (cell volume = area x d_p); particles take the gas state of the cell that
@@ -65,6 +71,14 @@ struct ExchangeBalance {
   double heat_to_gas = 0;  // sum over cells of Q_fp V [W]
 };
 
+// Wall time spent in each part of the steps so far [s].
+struct PhaseSeconds {
+  double locate_and_void_fraction = 0;
+  double exchange = 0;
+  double dem = 0;
+  double gas = 0;
+};
+
 // The gas fields a checkpoint holds: with them a resumed run is bit-identical.
 struct GasState {
   std::vector<double> ux, uy, p, alpha, flux, mu_eff, k, epsilon, temperature;
@@ -95,6 +109,7 @@ class CoupledSolver {
   [[nodiscard]] const CellLocator& locator() const { return locator_; }
   [[nodiscard]] const ExchangeSources& sources() const { return sources_; }
   [[nodiscard]] const ExchangeBalance& balance() const { return balance_; }
+  [[nodiscard]] const PhaseSeconds& seconds() const { return seconds_; }
   [[nodiscard]] const GasPhase& gas_phase() const { return gas_; }
   [[nodiscard]] const CouplingSettings& settings() const { return settings_; }
   // Heat from each DEM wall feature into the particles, averaged over the DEM sub-steps of the
@@ -109,6 +124,7 @@ class CoupledSolver {
   void restore_gas_state(const GasState& s);
 
  private:
+  void reconstruct_gas_velocity();
   void exchange_with_particles();
   void advance_gas();
 
@@ -125,8 +141,10 @@ class CoupledSolver {
   std::vector<double> uniform_temperature_;
   ExchangeSources sources_;
   ExchangeBalance balance_;
-  std::vector<Vec2> gas_velocity_;
+  std::vector<Vec2> gas_velocity_;   // seen by the particles (reconstruct_gas_velocity)
+  std::vector<Vec2> cell_velocity_;  // the gas's cell velocity at the exchange
   std::vector<double> feature_heat_;
+  PhaseSeconds seconds_;
 };
 
 }  // namespace ember::coupling

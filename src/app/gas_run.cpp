@@ -1,0 +1,223 @@
+#include "app/gas_run.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "io/vtk_mesh.hpp"
+
+namespace ember::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Extras of a checkpoint (io/restart.hpp) under /gas and /tube.
+const std::vector<double>& real_of(const io::RestartExtras& e, const std::string& name) {
+  const auto it = e.real.find(name);
+  if (it == e.real.end()) {
+    throw InputError(
+        fmt::format("checkpoint has no dataset '/{}': it was written by a run "
+                    "without gas, or by another version",
+                    name));
+  }
+  return it->second;
+}
+std::int64_t integer_of(const io::RestartExtras& e, const std::string& name) {
+  const auto it = e.integer.find(name);
+  if (it == e.integer.end() || it->second.size() != 1) {
+    throw InputError(fmt::format("checkpoint has no dataset '/{}'", name));
+  }
+  return it->second.front();
+}
+
+std::string probes_header() {
+  std::string h = "time,bed_temperature";
+  for (const double a : probe_angles) {
+    h += fmt::format(",solids_fraction_{0:g},h_gas_{0:g},h_particle_{0:g}", a);
+  }
+  return h;
+}
+
+}  // namespace
+
+GasRun::GasRun(const CaseSetup& setup, dem::DemSolver& dem, const fs::path& output,
+               double run_start_time, const io::RestartExtras* resume_from, double time)
+    : setup_(setup),
+      output_(output),
+      run_start_time_(run_start_time),
+      solver_(setup.mesh, dem, *setup.gas, setup.coupling),
+      snapshots_(output, "gas", "vtu", setup.config.output.gas_interval,
+                 [this](const fs::path& file, double t) {
+                   const auto& f = solver_.flow();
+                   const auto& u = f.velocity();
+                   std::vector<double> ux(u.size()), uy(u.size());
+                   for (std::size_t c = 0; c < u.size(); ++c) {
+                     ux[c] = u[c][0];
+                     uy[c] = u[c][1];
+                   }
+                   const auto& turb = solver_.turbulence();
+                   std::vector<io::CellField> fields{{"u_x", &ux},
+                                                     {"u_y", &uy},
+                                                     {"p", &f.pressure()},
+                                                     {"alpha_f", &f.void_fraction()},
+                                                     {"T", &solver_.gas_temperature()},
+                                                     {"mu_t", &turb.turbulent_viscosity()}};
+                   if (!turb.k().empty()) {
+                     fields.push_back({"k", &turb.k()});
+                     fields.push_back({"epsilon", &turb.epsilon()});
+                   }
+                   io::write_mesh_vtu(file, setup_.mesh, fields, t);
+                 }) {
+  const auto& c = setup.config;
+  if (c.tube) {
+    tube_.emplace(solver_, c.tube->patch, c.tube->centre, static_cast<int>(c.tube->bins),
+                  setup.tube_temperature);
+  }
+  if (resume_from) {
+    const io::RestartExtras& e = *resume_from;
+    coupling::GasState g;
+    g.ux = real_of(e, "gas/ux");
+    g.uy = real_of(e, "gas/uy");
+    g.p = real_of(e, "gas/p");
+    g.alpha = real_of(e, "gas/alpha");
+    g.flux = real_of(e, "gas/flux");
+    g.mu_eff = real_of(e, "gas/mu_eff");
+    g.k = real_of(e, "gas/k");
+    g.epsilon = real_of(e, "gas/epsilon");
+    g.temperature = real_of(e, "gas/temperature");
+    solver_.restore_gas_state(g);
+    snapshots_.resume(time, static_cast<int>(integer_of(e, "gas/snapshot_count")),
+                      real_of(e, "gas/next_snapshot_time").at(0));
+    if (tube_) {
+      tube_->restore(real_of(e, "tube/sums"), integer_of(e, "tube/samples"));
+      next_probe_ = real_of(e, "tube/next_probe_time").at(0);
+      probes_.emplace(io::CsvSeries::resume(output / "probes.csv", probes_header(), time));
+    }
+  } else {
+    if (tube_) {
+      probes_.emplace(output / "probes.csv", probes_header());
+      next_probe_ = time;
+    }
+    snapshots_.maybe_write(time, solver_.time_step());
+  }
+}
+
+void GasRun::sample() {
+  if (!tube_) return;
+  const double t = solver_.time();
+  last_ = tube_->sample(solver_);
+  if (t - run_start_time_ >= setup_.config.tube->statistics_start - 0.5 * solver_.time_step()) {
+    tube_->accumulate(*last_);
+  }
+  if (t + 0.5 * solver_.time_step() >= next_probe_) {
+    std::string row = fmt::format("{:.9g},{:.6g}", t, last_->bed_temperature);
+    for (const double a : probe_angles) {
+      const auto b = static_cast<std::size_t>(
+          std::min<double>(tube_->bins().bins() - 1, a / (360.0 / tube_->bins().bins())));
+      row += fmt::format(",{:.6g},{:.6g},{:.6g}", last_->solids_fraction[b], last_->h_gas[b],
+                         last_->h_particle[b]);
+    }
+    probes_->append(row);
+    const double every = setup_.config.tube->probes_interval;
+    next_probe_ = (std::floor(t / every + 1e-9) + 1) * every;
+  }
+}
+
+void GasRun::step() {
+  solver_.step();
+  sample();
+  snapshots_.maybe_write(solver_.time(), solver_.time_step());
+}
+
+void GasRun::save(io::RestartExtras& e) const {
+  const coupling::GasState g = solver_.gas_state();
+  e.real["gas/ux"] = g.ux;
+  e.real["gas/uy"] = g.uy;
+  e.real["gas/p"] = g.p;
+  e.real["gas/alpha"] = g.alpha;
+  e.real["gas/flux"] = g.flux;
+  e.real["gas/mu_eff"] = g.mu_eff;
+  e.real["gas/k"] = g.k;
+  e.real["gas/epsilon"] = g.epsilon;
+  e.real["gas/temperature"] = g.temperature;
+  e.integer["gas/snapshot_count"] = {snapshots_.count()};
+  e.real["gas/next_snapshot_time"] = {snapshots_.next()};
+  if (tube_) {
+    e.real["tube/sums"] = tube_->sums();
+    e.integer["tube/samples"] = {tube_->samples()};
+    e.real["tube/next_probe_time"] = {next_probe_};
+  }
+}
+
+void GasRun::write_profile() const {
+  if (!tube_) return;
+  const coupling::TubeSample m = tube_->mean();
+  const auto& c = setup_.config;
+  write_file_atomically(output_ / "tube_profile.csv", [&](std::ostream& o) {
+    o << fmt::format(
+        "# time averages over {} gas steps from run-phase time {:g} s; T_wall {:g} K, mean T_bed "
+        "{:.6g} K; angle clockwise from the top of the tube [deg]\n",
+        tube_->samples(), c.tube->statistics_start, tube_->wall_temperature(), m.bed_temperature);
+    o << "angle,solids_fraction,h_gas,h_particle\n";
+    for (int b = 0; b < tube_->bins().bins(); ++b) {
+      const auto k = static_cast<std::size_t>(b);
+      o << fmt::format("{:g},{:.6g},{:.6g},{:.6g}\n", tube_->bins().bin_centre(b),
+                       m.solids_fraction[k], m.h_gas[k], m.h_particle[k]);
+    }
+  });
+}
+
+void GasRun::finish() {
+  if (snapshots_.enabled()) snapshots_.write(solver_.time());
+  write_profile();
+}
+
+std::string GasRun::summary_json() const {
+  const auto& s = solver_.seconds();
+  const auto& b = solver_.balance();
+  std::string out = fmt::format(
+      "  \"gas_time_step\": {:.9g},\n  \"gas_cells\": {},\n"
+      "  \"seconds\": {{\"dem\": {:.6g}, \"locate_and_void_fraction\": {:.6g}, \"exchange\": "
+      "{:.6g}, \"gas\": {:.6g}}},\n"
+      "  \"last_exchange\": {{\"force_on_particles\": [{:.9g}, {:.9g}], \"force_on_gas\": "
+      "[{:.9g}, {:.9g}], \"heat_to_particles\": {:.9g}, \"heat_to_gas\": {:.9g}}}",
+      solver_.time_step(), setup_.mesh.n_cells(), s.dem, s.locate_and_void_fraction, s.exchange,
+      s.gas, b.force_on_particles[0], b.force_on_particles[1], b.force_on_gas[0], b.force_on_gas[1],
+      b.heat_to_particles, b.heat_to_gas);
+  if (tube_) {
+    const coupling::TubeSample m = tube_->mean();
+    const auto& t = *setup_.config.tube;
+    out += fmt::format(
+        ",\n  \"tube\": {{\n    \"statistics_start\": {:g},\n    \"statistics_end\": {:.9g},\n"
+        "    \"samples\": {},\n    \"wall_temperature\": {:g},\n    \"bed_temperature\": {:.6g},\n"
+        "    \"solids_fraction\": {:.6g},\n    \"h_gas\": {:.6g},\n    \"h_particle\": {:.6g}\n  "
+        "}}",
+        t.statistics_start, solver_.time() - run_start_time_, tube_->samples(),
+        tube_->wall_temperature(), m.bed_temperature, tube_->tube_average(m.solids_fraction),
+        tube_->tube_average(m.h_gas), tube_->tube_average(m.h_particle));
+  }
+  return out;
+}
+
+std::string GasRun::log_line() const {
+  const auto& s = solver_.seconds();
+  const auto& r = solver_.flow().last_report();
+  double max_speed = 0;
+  for (const auto& u : solver_.flow().velocity()) max_speed = std::max(max_speed, norm(u));
+  std::string line = fmt::format(
+      "gas: largest speed {:.3g} m/s, continuity error {:.2e}, momentum residual {:.2e}, "
+      "pressure iterations {}; wall seconds dem {:.1f}, void fraction {:.1f}, exchange {:.1f}, "
+      "gas {:.1f}",
+      max_speed, solver_.flow().continuity_error(), r.momentum_residual, r.pressure_iterations,
+      s.dem, s.locate_and_void_fraction, s.exchange, s.gas);
+  if (last_) {
+    line += fmt::format("; tube: T_bed {:.2f} K, h_gas {:.4g}, h_particle {:.4g} W/m2/K",
+                        last_->bed_temperature, tube_->tube_average(last_->h_gas),
+                        tube_->tube_average(last_->h_particle));
+  }
+  return line;
+}
+
+}  // namespace ember::app

@@ -1,0 +1,454 @@
+// Verification of the coupled CFD-DEM solver (coupled_solver.hpp, issue 4) against analytic
+// results: a particle settling at the terminal velocity of the drag law, a held particle
+// heating as a lumped capacitance, a packed bed against Ergun, a fluidization curve (the bed's
+// weight carried by the gas above u_mf), and the exchange and energy balances.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <vector>
+
+#include "coupling/coupled_solver.hpp"
+#include "coupling/nusselt/ranz_marshall.hpp"
+#include "coupling_test_util.hpp"
+#include "dem/dem_solver.hpp"
+#include "mesh/mesh_builder.hpp"
+
+namespace ember::coupling {
+namespace {
+
+using namespace ember::coupling::testing;
+
+CouplingSettings coupling_settings(Vec2 gravity, int dem_steps = 10) {
+  CouplingSettings s;
+  s.dem_steps = dem_steps;
+  s.void_fraction = {kD, 0.3, 16};
+  s.gravity = gravity;
+  return s;
+}
+
+// ---- 1. settling ---------------------------------------------------------------------------
+
+// One particle released from rest in still air falls at the speed where the Di Felice drag
+// (Eqs. 24-28) and the buoyancy (Eq. 29) carry its weight: F_d(v_t) = (rho_p - rho_f) V g,
+// solved by bisection at the void fraction of the particle's cell as the solver bounds it
+// (about 1 - 5e-5 in these 0.1 m cells). The column is one cell wide with a closed bottom, so
+// the gas has no room to flow: the particle's reaction (Eq. 30) is taken by the pressure, and the
+// check is on the slip u_gas - v the law sees, to 1%.
+TEST(CoupledSettling, SingleParticleReachesTheDiFeliceTerminalVelocity) {
+  const double width = 0.1, height = 30;
+  const mesh::Mesh mesh = mesh::make_rectangle_mesh(1, 300, width, height);
+  dem::ParticleStore2 p;
+  add_glass(p, {{0.5 * width, height - 0.5}});
+  const Vec2 gravity{{0, -kG}};
+  dem::DemSolver dem(dem_settings(1e-4, gravity, 0.05, 0.02), contact_law(1e3), box_walls(mesh),
+                     std::move(p));
+  GasPhase gas =
+      make_gas({{"bottom", "wall"}, {"right", "slip"}, {"top", "outlet"}, {"left", "slip"}}, 273);
+  gas.energy = false;
+  CoupledSolver s(mesh, dem, gas, coupling_settings(gravity));
+  const int steps = 3000;  // 3 s: the speed is within 0.1% of v_t after about 2.5 s
+  for (int k = 0; k < steps; ++k) s.step();
+  const auto& q = s.dem().particles();
+  const Vec2 x = q.position(0);
+  const int cell = s.locator().locate(x);
+  ASSERT_GE(cell, 0);
+  const double alpha = s.void_fraction().void_fraction()[static_cast<std::size_t>(cell)];
+  const double v_terminal = di_felice_terminal_velocity(alpha);
+  const double gas_v = s.flow().velocity()[static_cast<std::size_t>(cell)][1];
+  const double slip = gas_v - q.v[1][0];
+  std::cout << "settling: fell " << height - 0.5 - x[1] << " m in " << s.time()
+            << " s; v = " << q.v[1][0] << " m/s, gas in its cell " << gas_v << " m/s, slip " << slip
+            << " m/s; Di Felice v_t at alpha " << alpha << ": " << v_terminal
+            << " m/s (slip / v_t - 1 = " << slip / v_terminal - 1 << ")\n";
+  EXPECT_NEAR(slip, v_terminal, 0.01 * v_terminal);
+  // The gas is still: the particle itself falls at v_t.
+  EXPECT_NEAR(-q.v[1][0], v_terminal, 0.01 * v_terminal);
+  EXPECT_NEAR(q.v[0][0], 0.0, 1e-9);
+}
+
+// ---- 2. lumped heating ---------------------------------------------------------------------
+
+// A particle held in a uniform stream of hot air heats as a lumped capacitance with the
+// Ranz-Marshall coefficient (Eqs. 31-32): T = T_g + (T_0 - T_g) exp(-t / tau),
+// tau = m c_p / (Nu pi d k_f), Nu = 2 + 0.6 Re^1/2 Pr^1/3 with Re = rho d alpha |u| / mu of
+// Eq. 28, which for the interstitial u = U / alpha of the cell is rho d U / mu. The cell is 1 m
+// wide: the air through it carries 3000 times the particle's conductance, so the gas stays at
+// T_g to 0.05 K. Checked at t = tau / 2, tau and 2 tau, to 1% of exp(-t / tau).
+TEST(CoupledHeating, HeldParticleInAStreamHeatsAsALumpedCapacitance) {
+  const double u = 1.2, t_gas = 373, t0 = 273;
+  const mesh::Mesh mesh = mesh::make_rectangle_mesh(1, 3, 1.0, 0.6);
+  dem::ParticleStore2 p;
+  add_glass(p, {{0.5, 0.3}}, t0);
+  const double re = kRhoGas * kD * u / kMu;
+  const double nu = RanzMarshall::nusselt(re, kMu * kGasCp / kGasK);
+  const double heat_capacity = p.heat_capacity[0];
+  const double tau = heat_capacity / (nu * std::numbers::pi * kD * kGasK);
+  dem::DemSolver dem(dem_settings(2e-4, {}, 0.05, 0.01), contact_law(1e3), box_walls(mesh),
+                     std::move(p));
+  dem.frozen.assign(1, 1);
+  GasPhase gas = make_gas(
+      {{"bottom", "inlet", u, t_gas}, {"right", "slip"}, {"top", "outlet"}, {"left", "slip"}},
+      t_gas);
+  gas.gravity = false;
+  CoupledSolver s(mesh, dem, gas, coupling_settings({}));
+  const double dt = s.time_step();
+  int step = 0;
+  double worst_gas = 0;
+  for (double fraction : {0.5, 1.0, 2.0}) {
+    const int until = static_cast<int>(std::lround(fraction * tau / dt));
+    for (; step < until; ++step) {
+      s.step();
+      for (double t : s.gas_temperature()) worst_gas = std::max(worst_gas, std::abs(t - t_gas));
+    }
+    const double t = step * dt;
+    const double left = (t_gas - s.dem().particles().temperature[0]) / (t_gas - t0);
+    const double exact = std::exp(-t / tau);
+    std::cout << "lumped heating at t = " << t << " s (tau " << tau << " s): (T_g - T)/(T_g - T_0) "
+              << left << ", exact " << exact << " (ratio - 1 = " << left / exact - 1
+              << "); gas off T_g by at most " << worst_gas << " K\n";
+    EXPECT_NEAR(left, exact, 0.01 * exact);
+  }
+  EXPECT_LT(worst_gas, 0.05);
+}
+
+// ---- 3, 4. packed and fluidized bed --------------------------------------------------------
+
+// A bed of 468 particles, 24 rows of a touching hexagonal lattice 20 d wide, resting on a DEM
+// distributor plate two cells above the gas inlet; the gas column is one cell wide (1D flow
+// through the bed: no wall voidage, no bypass), slip side walls, outlet 18 cells above the
+// plate. The bed's pressure drop is p at the centre of the first cell (below the plate, gas
+// only) minus p at the outlet, less the hydrostatic rho_f g of the column between them: what
+// the drag of Eq. 30 alone carries.
+struct BedColumn {
+  static constexpr int kRows = 24;
+  static constexpr double kRowSpacing = 0.8660254037844386 * kD;  // sqrt(3)/2 d
+  static constexpr double kCellHeight = 4 * kRowSpacing;
+  static constexpr double kPlate = 2 * kCellHeight;
+  static constexpr double kHeight = kPlate + 18 * kCellHeight;
+
+  mesh::Mesh mesh;
+  std::shared_ptr<double> speed = std::make_shared<double>(0.0);
+  std::unique_ptr<dem::DemSolver> dem;
+  std::unique_ptr<CoupledSolver> solver;
+
+  double kWidth;  // [m]
+  BedColumn(double u, bool frozen, double dem_time_step, int columns = 1, int diameters = 20)
+      : mesh(mesh::make_rectangle_mesh(columns, 20, diameters * kD, kHeight)),
+        kWidth(diameters * kD) {
+    dem::WallSet walls;
+    walls.vertices = {{{0, kPlate}}, {{kWidth, kPlate}}, {{kWidth, kHeight}}, {{0, kHeight}}};
+    walls.add_wall({"plate"}, {{0, 1}});
+    walls.add_wall({"right"}, {{1, 2}});
+    walls.add_wall({"top"}, {{2, 3}});
+    walls.add_wall({"left"}, {{3, 0}});
+    walls.finalize();
+    dem::ParticleStore2 p;
+    add_hexagonal_bed(p, diameters, kRows, kPlate + 0.5 * kD);
+    const Vec2 gravity{{0, -kG}};
+    dem = std::make_unique<dem::DemSolver>(dem_settings(dem_time_step, gravity, 1.5e-3, 0.25e-3),
+                                           contact_law(1e3), walls, std::move(p));
+    if (frozen) dem->frozen.assign(dem->particles().size(), 1);
+    GasPhase gas = make_gas(
+        {{"bottom", "inlet", u, 273}, {"right", "slip"}, {"top", "outlet"}, {"left", "slip"}}, 273,
+        speed);
+    gas.energy = false;
+    solver = std::make_unique<CoupledSolver>(mesh, *dem, gas, coupling_settings(gravity));
+  }
+
+  // Mean over the cells of the bottom row (below the plate: gas only).
+  [[nodiscard]] double pressure_drop() const {
+    double sum = 0;
+    int count = 0;
+    for (int c = 0; c < mesh.n_cells(); ++c) {
+      const double y = mesh.cell_centres[static_cast<std::size_t>(c)][1];
+      if (y > kCellHeight) continue;
+      sum += solver->flow().pressure()[static_cast<std::size_t>(c)] - kRhoGas * kG * (kHeight - y);
+      ++count;
+    }
+    return sum / count;
+  }
+  // The bed's voidage in the 2D-slab sense of Eq. 20: 1 - solids volume / (W L d_p) with L from
+  // the plate to the top of the highest particle.
+  [[nodiscard]] double voidage() const {
+    const auto& p = dem->particles();
+    double top = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.x[1][i] + p.radius[i]);
+    const double length = top - kPlate;
+    return 1 - static_cast<double>(p.size()) * kParticleVolume / (kWidth * length * kD);
+  }
+  // Weight net of buoyancy over the cross-section W d_p [Pa].
+  [[nodiscard]] double net_weight_pressure() const {
+    return static_cast<double>(dem->particles().size()) * (kRhoP - kRhoGas) * kParticleVolume * kG /
+           (kWidth * kD);
+  }
+  [[nodiscard]] double bed_length() const {
+    const double e = voidage();
+    return static_cast<double>(dem->particles().size()) * kParticleVolume / ((1 - e) * kWidth * kD);
+  }
+};
+
+// A fixed (held) bed at U = 0.3 m/s, half of u_mf: its pressure drop against Ergun's equation
+// (Ergun 1952) at the bed's own voidage (0.41, the paper's), to 10%. The solver's drag is Di
+// Felice's, which at this voidage gives 0.93 of Ergun for a uniform bed (printed).
+TEST(CoupledPackedBed, PressureDropMatchesErgunBelowMinimumFluidization) {
+  const double u = 0.3;
+  BedColumn bed(u, true, 1e-4);
+  double last = 0, change = 0;
+  for (int k = 0; k < 400; ++k) {
+    bed.solver->step();
+    const double dp = bed.pressure_drop();
+    change = std::abs(dp - last);
+    last = dp;
+  }
+  const double e = bed.voidage(), length = bed.bed_length();
+  const double ergun = ergun_gradient(e, u) * length;
+  const double di_felice = di_felice_gradient(e, u) * length;
+  std::cout << "packed bed: U " << u << " m/s, voidage " << e << ", L " << length << " m: dp "
+            << last << " Pa (last change " << change << "), Ergun " << ergun << " Pa (ratio "
+            << last / ergun << "), uniform Di Felice " << di_felice << " Pa (ratio "
+            << last / di_felice << ")\n";
+  EXPECT_LT(change, 1e-5 * last);  // steady
+  EXPECT_NEAR(last, ergun, 0.10 * ergun);
+}
+
+// The fluidization curve of the same bed, free now (contacts of Table 1, k_n 1e3 N/m with the
+// DEM step at Eq. 36's limit; the gas has 4 columns so the bed can bubble). The pressure drop
+// rises with U while the bed is fixed, then levels at the bed's weight net of buoyancy over its
+// cross-section, N (rho_p - rho_f) V_p g / (W d_p): the level, the mean of the three fluidized
+// velocities (1.4-1.7 u_mf, each averaged over 0.4 s after 0.2 s to expand), to 3%. The u_mf
+// the run finds (where the fixed-bed fit dp = a U + b U^2 meets the level) is within 10% of
+// Ergun's at the bed's voidage (0.41). Newton's balance closes what the level leaves: the drag
+// on the particles (the gas's dp) plus what the plate and walls carry equals the weight plus
+// the rate of momentum, to 1%, at every velocity.
+TEST(CoupledFluidization, PressureDropRisesThenLevelsAtTheBedWeight) {
+  BedColumn bed(0.2, false, 2e-5, 4);
+  CoupledSolver& s = *bed.solver;
+  const double voidage = bed.voidage(), weight = bed.net_weight_pressure();
+  const double area = bed.kWidth * kD;
+  ASSERT_LE(s.dem().settings().time_step,
+            dem::largest_stable_time_step(s.dem().particles().mass[0], 1e3));
+  const double dt = s.time_step();
+  const std::vector<double> fixed{0.2, 0.35, 0.5}, fluidized{0.9, 1.0, 1.1};
+  std::vector<double> speeds = fixed, drops;
+  speeds.insert(speeds.end(), fluidized.begin(), fluidized.end());
+  for (double u : speeds) {
+    *bed.speed = u;
+    const bool is_fixed = u < 0.6;
+    // Fixed: the gas settles in a few ms. Fluidized: 0.2 s to expand, then the mean of 0.4 s.
+    const int settle = static_cast<int>(std::lround((is_fixed ? 0.01 : 0.2) / dt));
+    const int average = static_cast<int>(std::lround((is_fixed ? 0.01 : 0.4) / dt));
+    double dp = 0, supported = 0, momentum_start = 0, momentum_end = 0;
+    for (int k = 0; k < settle + average; ++k) {
+      s.step();
+      if (k < settle) continue;
+      const auto& p = s.dem().particles();
+      double walls = 0, momentum = 0;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        walls += p.force[1][i] + p.mass[i] * kG - p.external_force[1][i];
+        momentum += p.mass[i] * p.v[1][i];
+      }
+      dp += bed.pressure_drop() / average;
+      supported += walls / area / average;
+      (k == settle ? momentum_start : momentum_end) = momentum;
+    }
+    const double inertia = (momentum_end - momentum_start) / ((average - 1) * dt) / area;
+    drops.push_back(dp);
+    std::cout << "fluidization: U " << u << " m/s: dp " << dp << " Pa = " << dp / weight
+              << " of the net weight " << weight << " Pa; walls and plate carry " << supported
+              << " Pa; momentum change " << inertia << " Pa\n";
+    // Newton: drag (the gas's dp) + wall support = weight + rate of momentum, to 1%.
+    EXPECT_NEAR(dp + supported - inertia, weight, 0.01 * weight);
+  }
+  // Rising: every fixed level above the one before and below the weight.
+  for (std::size_t k = 1; k < fixed.size(); ++k) EXPECT_GT(drops[k], 1.3 * drops[k - 1]);
+  EXPECT_LT(drops[fixed.size() - 1], 0.8 * weight);
+  // Least squares dp = a U + b U^2 through the fixed levels, and its crossing of the level.
+  double suu = 0, suuu = 0, su4 = 0, sup = 0, su2p = 0;
+  for (std::size_t k = 0; k < fixed.size(); ++k) {
+    const double u = fixed[k];
+    suu += u * u;
+    suuu += u * u * u;
+    su4 += u * u * u * u;
+    sup += u * drops[k];
+    su2p += u * u * drops[k];
+  }
+  const double det = suu * su4 - suuu * suuu;
+  const double a = (sup * su4 - su2p * suuu) / det, b = (suu * su2p - suuu * sup) / det;
+  double level = 0;
+  for (std::size_t k = fixed.size(); k < drops.size(); ++k)
+    level += drops[k] / static_cast<double>(fluidized.size());
+  const double u_mf = (-a + std::sqrt(a * a + 4 * b * level)) / (2 * b);
+  const double u_mf_ergun = ergun_minimum_fluidization(voidage);
+  std::cout << "fluidization: voidage " << voidage << ", level " << level / weight
+            << " of the weight; u_mf " << u_mf << " m/s, Ergun " << u_mf_ergun << " m/s (ratio "
+            << u_mf / u_mf_ergun << ")\n";
+  EXPECT_NEAR(level, weight, 0.03 * weight);
+  EXPECT_NEAR(u_mf, u_mf_ergun, 0.10 * u_mf_ergun);
+}
+
+// ---- 5. conservation -----------------------------------------------------------------------
+
+// A 20 x 40 mm box, 8 x 16 cells: air in at 0.5 m/s and 273 K at the bottom, out at the top; the
+// left wall at 373 K for the gas (fixed temperature) and for the particles (Eqs. 16-17). Two
+// held columns of particles lean on the hot wall and on each other (conduction wall-particle and
+// particle-particle), and 56 free particles fall through the rising gas (the void fraction moves:
+// d(alpha)/dt in Eqs. 18 and 23). 0.05 s, 250 gas steps.
+struct HotWallBox {
+  static constexpr double kWidth = 0.02, kHeight = 0.04, kHot = 373, kCold = 273, kU = 0.5;
+  mesh::Mesh mesh = mesh::make_rectangle_mesh(8, 16, kWidth, kHeight);
+  std::unique_ptr<dem::DemSolver> dem;
+  std::unique_ptr<CoupledSolver> solver;
+
+  HotWallBox() {
+    std::vector<dem::WallProperties> walls;
+    for (const std::string& name : mesh.patch_names()) {
+      dem::WallProperties w{name};
+      if (name == "left") {
+        w.adiabatic = false;
+        w.temperature = kHot;
+      }
+      walls.push_back(w);
+    }
+    dem::ParticleStore2 p;
+    const double r = 0.5 * kD, overlap = 0.02 * r;
+    for (int k = 0; k < 30; ++k) {  // held: pressed 2% of r into the wall and into each other
+      const double y = 5e-3 + k * (kD - overlap);
+      add_glass(p, {{r - overlap, y}});
+      add_glass(p, {{3 * r - 3 * overlap, y}});
+    }
+    const std::size_t held = p.size();
+    for (int i = 0; i < 8; ++i) {
+      for (int j = 0; j < 7; ++j) add_glass(p, {{8e-3 + i * 1.5 * kD, 25e-3 + j * 1.5 * kD}});
+    }
+    const Vec2 gravity{{0, -kG}};
+    dem = std::make_unique<dem::DemSolver>(dem_settings(2e-5, gravity, 1.5e-3, 0.25e-3),
+                                           contact_law(1e3), dem::walls_from_mesh(mesh, walls),
+                                           std::move(p));
+    dem->frozen.assign(dem->particles().size(), 0);
+    std::fill(dem->frozen.begin(), dem->frozen.begin() + static_cast<std::ptrdiff_t>(held), 1);
+    const GasPhase gas = make_gas({{"bottom", "inlet", kU, kCold},
+                                   {"right", "wall"},
+                                   {"top", "outlet"},
+                                   {"left", "wall", 0, kHot}},
+                                  kCold);
+    solver = std::make_unique<CoupledSolver>(mesh, *dem, gas, coupling_settings(gravity));
+  }
+
+  // Enthalpy above 273 K of the gas, alpha rho c_f (T - 273) V (Eq. 23's storage) [J].
+  [[nodiscard]] double gas_enthalpy() const {
+    double h = 0;
+    const auto& t = solver->gas_temperature();
+    const auto& alpha = solver->flow().void_fraction();
+    for (int c = 0; c < mesh.n_cells(); ++c) {
+      const auto k = static_cast<std::size_t>(c);
+      h += alpha[k] * kRhoGas * kGasCp * (t[k] - kCold) * mesh.cell_volumes[k] * kD;
+    }
+    return h;
+  }
+  [[nodiscard]] double particle_enthalpy() const {
+    const auto& p = solver->dem().particles();
+    double h = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) h += p.heat_capacity[i] * (p.temperature[i] - kCold);
+    return h;
+  }
+};
+
+// Newton's third law and the heat balance of the exchange (Eqs. 30, 33) in every gas step of a
+// running coupled solver: CoupledSolver::balance() sums agree to round-off (1e-12 of the sum of
+// the magnitudes).
+TEST(CoupledConservation, ExchangeBalancesToRoundOffInEveryStep) {
+  HotWallBox box;
+  CoupledSolver& s = *box.solver;
+  double worst_force = 0, worst_heat = 0;
+  for (int k = 0; k < 250; ++k) {
+    s.step();
+    const auto& p = s.dem().particles();
+    double force_scale = 0, heat_scale = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      force_scale += std::hypot(p.external_force[0][i], p.external_force[1][i]);
+      heat_scale += std::abs(p.external_heat_rate[i]);
+    }
+    const ExchangeBalance& b = s.balance();
+    const Vec2 force = b.force_on_particles + b.force_on_gas;
+    worst_force = std::max(worst_force, norm(force) / force_scale);
+    if (heat_scale > 0) {
+      worst_heat = std::max(worst_heat, std::abs(b.heat_to_particles + b.heat_to_gas) / heat_scale);
+    }
+    ASSERT_GT(force_scale, 0);
+  }
+  std::cout << "exchange balance: worst |F_p + F_g| / sum |F_p| " << worst_force
+            << ", worst |Q_p + Q_g| / sum |Q_p| " << worst_heat << "\n";
+  EXPECT_LT(worst_force, 1e-12);
+  EXPECT_LT(worst_heat, 1e-12);
+  EXPECT_GT(std::abs(s.balance().heat_to_particles), 0);
+}
+
+// The first law over the run: heat in through the boundaries (gas side: the energy equation's
+// wall heat flux, times the depth d_p, on the hot wall and by conduction at the inlet; particle
+// side: the DEM's wall conduction, Eqs. 16-17) equals the enthalpy the gas carries out less what
+// it brings in, plus the rise of the gas's and the particles' enthalpy, to 2%. Enthalpies are
+// counted above 273 K, which the mass balance (checked) makes exact.
+TEST(CoupledConservation, HotWallHeatEqualsEnthalpyOutflowPlusStorage) {
+  HotWallBox box;
+  CoupledSolver& s = *box.solver;
+  const mesh::Mesh& m = box.mesh;
+  const int ni = m.n_internal_faces();
+  const double dt = s.time_step();
+  const double gas_start = box.gas_enthalpy(), particles_start = box.particle_enthalpy();
+  double wall_to_gas = 0, inlet_conduction = 0, wall_to_particles = 0, convected = 0;
+  double mass_out = 0, mass_in = 0, mass_stored = 0;
+  double mass_start = 0;
+  for (int c = 0; c < m.n_cells(); ++c) {
+    mass_start += s.flow().void_fraction()[static_cast<std::size_t>(c)] * kRhoGas *
+                  m.cell_volumes[static_cast<std::size_t>(c)] * kD;
+  }
+  const auto& walls = s.dem().walls();
+  for (int k = 0; k < 250; ++k) {
+    s.step();
+    const std::vector<double> q = s.wall_heat_flux();
+    const std::vector<double> t_b = s.energy()->boundary_temperature();
+    const auto& flux = s.flow().mass_flux();
+    for (int f = ni; f < m.n_faces(); ++f) {
+      const auto b = static_cast<std::size_t>(f - ni);
+      const std::string& patch = m.patches[static_cast<std::size_t>(m.patch_of_face(f))].name;
+      (patch == "bottom" ? inlet_conduction : wall_to_gas) += q[b] * kD * dt;
+      convected +=
+          flux[static_cast<std::size_t>(f)] * kGasCp * (t_b[b] - HotWallBox::kCold) * kD * dt;
+      mass_out += flux[static_cast<std::size_t>(f)] * kD * dt;
+      if (patch == "bottom") mass_in -= flux[static_cast<std::size_t>(f)] * kD * dt;
+    }
+    for (std::size_t f = 0; f < s.feature_heat_rate().size(); ++f) {
+      if (walls.walls[walls.feature_wall(static_cast<std::uint32_t>(f))].name == "left") {
+        wall_to_particles += s.feature_heat_rate()[f] * dt;
+      }
+    }
+  }
+  for (int c = 0; c < m.n_cells(); ++c) {
+    mass_stored += s.flow().void_fraction()[static_cast<std::size_t>(c)] * kRhoGas *
+                   m.cell_volumes[static_cast<std::size_t>(c)] * kD;
+  }
+  mass_stored -= mass_start;
+  const double gas_rise = box.gas_enthalpy() - gas_start;
+  const double particle_rise = box.particle_enthalpy() - particles_start;
+  const double heat_in = wall_to_gas + inlet_conduction + wall_to_particles;
+  const double accounted = convected + gas_rise + particle_rise;
+  std::cout << "energy balance over " << s.time() << " s: hot wall to gas " << wall_to_gas
+            << " J, inlet conduction " << inlet_conduction << " J, hot wall to particles "
+            << wall_to_particles << " J; convected out " << convected << " J, gas rise " << gas_rise
+            << " J, particle rise " << particle_rise
+            << " J; in / accounted - 1 = " << heat_in / accounted - 1 << "; mass out + stored "
+            << mass_out + mass_stored << " kg of " << mass_in << " kg in; coldest gas "
+            << *std::min_element(s.gas_temperature().begin(), s.gas_temperature().end()) << " K\n";
+  EXPECT_NEAR(accounted, heat_in, 0.02 * heat_in);
+  EXPECT_GT(wall_to_particles, 0.05 * heat_in);  // both paths carry heat
+  EXPECT_GT(wall_to_gas, 0.05 * heat_in);
+  EXPECT_GT(particle_rise, 0.0);
+  EXPECT_NEAR(mass_out + mass_stored, 0.0, 1e-9 * mass_in);
+}
+
+}  // namespace
+}  // namespace ember::coupling
