@@ -15,6 +15,7 @@ set(CMAKE_LINK_DEPENDS_NO_SHARED ON)
 option(EMBER_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(EMBER_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
 option(EMBER_NATIVE "Tune for the build machine (-march=native)" OFF)
+option(EMBER_BUILD_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; tools/fuzz.sh)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 # sqrt must be an instruction, not a libm call that sets errno, for the contact kernels to vectorise.
@@ -49,6 +50,10 @@ if(EMBER_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+
+if(EMBER_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(EMBER_BUILD_BENCH)

@@ -7,7 +7,6 @@
 #include <cctype>
 #include <cmath>
 #include <mutex>
-#include <ranges>
 #include <unordered_map>
 
 #include "core/error.hpp"
@@ -106,6 +105,14 @@ std::string element_name(int type) {
   std::vector<double> local;
   gmsh::model::mesh::getElementProperties(type, name, dim, order, n_nodes, local, n_primary);
   return name;
+}
+
+// The names of the parameters, in order (a loop, not std::views::keys: clang 14, which builds
+// the fuzz targets, cannot compile libstdc++ 12's views).
+std::vector<std::string> names_of(const std::map<std::string, double>& parameters) {
+  std::vector<std::string> names;
+  for (const auto& entry : parameters) names.push_back(entry.first);
+  return names;
 }
 
 std::vector<std::string> declared_parameters() {
@@ -254,7 +261,7 @@ Mesh load_mesh(const std::filesystem::path& file, const std::map<std::string, do
   if (extension == ".msh" && !parameters.empty()) {
     throw InputError(fmt::format(
         "{}: mesh parameters ({}) apply to .geo files only; a .msh file is already meshed", src,
-        fmt::join(std::views::keys(parameters), ", ")));
+        fmt::join(names_of(parameters), ", ")));
   }
 
   const std::lock_guard lock(gmsh_mutex);
@@ -275,7 +282,7 @@ Mesh load_mesh(const std::filesystem::path& file, const std::map<std::string, do
     }
     for (std::string& e : gmsh_session.take_errors()) first_errors.push_back(std::move(e));
     const std::vector<std::string> declared = declared_parameters();
-    for (const auto& name : std::views::keys(parameters)) {
+    for (const std::string& name : names_of(parameters)) {
       if (std::binary_search(declared.begin(), declared.end(), name)) continue;
       if (!first_errors.empty()) gmsh_session.fail("to read the file", first_errors);
       throw InputError(
