@@ -84,14 +84,17 @@ Gas make_gas(const mesh::Mesh& m, const BenchCfdOptions& o) {
                                  turbulence);
   const cfd::InletTurbulence in = cfd::inlet_turbulence(o.inlet_speed, kIntensity, kLengthScale);
   gas.turbulence->initialise(in.k, in.epsilon);
+  cfd::ScalarTransportSettings energy;
+  energy.convection = "linear_upwind";
+  energy.solver = {o.scalar_solver, o.scalar_tolerance, 1000};
+  energy.relaxation = 1.0;
   gas.energy = std::make_unique<cfd::EnergySolver>(
       m, fluid, cfd::ThermalProperties{kSpecificHeat, kConductivity, 0.85},
       std::vector<cfd::ThermalBoundarySpec>{{"inlet", "inlet", kInletTemperature},
                                             {"outlet", "outlet", 0.0},
                                             {"walls", "adiabatic", 0.0},
                                             {"tube", "fixed_temperature", kTubeTemperature}},
-      cfd::ScalarTransportSettings{
-          "linear_upwind", {o.scalar_solver, o.scalar_tolerance, 1000}, 1.0});
+      energy);
   std::fill(gas.energy->temperature().begin(), gas.energy->temperature().end(), kInletTemperature);
   // Uniform start at the inlet velocity (OpenFOAM's case starts the same way).
   for (auto& u : gas.flow->velocity()) u = inlet;

@@ -22,7 +22,7 @@ struct BenchCfdOptions {
   int outer = 1;     // SIMPLEC iterations per step (PIMPLE's nOuterCorrectors)
   int non_orthogonal_correctors = 1;  // pressure solves per iteration = this + 1
   std::vector<int> threads{1, 2};
-  std::string pressure_solver = "direct_ldlt";
+  std::string pressure_solver = "cg_lagged_cholesky";
   double pressure_tolerance = 1e-8;
   std::string momentum_solver = "bicgstab_diagonal";
   double momentum_tolerance = 1e-8;

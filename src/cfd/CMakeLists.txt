@@ -4,4 +4,4 @@ find_package(Eigen3 REQUIRED)
 add_library(ember_cfd linear_system.cpp linear_solver.cpp gradient.cpp boundary_condition.cpp
                       convection_scheme.cpp discretisation.cpp scalar_transport.cpp simplec.cpp
                       turbulence.cpp energy.cpp)
-target_link_libraries(ember_cfd PUBLIC ember_mesh Eigen3::Eigen)
+target_link_libraries(ember_cfd PUBLIC ember_mesh Eigen3::Eigen PRIVATE OpenMP::OpenMP_CXX)

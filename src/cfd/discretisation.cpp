@@ -1,6 +1,9 @@
 #include "cfd/discretisation.hpp"
 
 #include <algorithm>
+#include <vector>
+
+#include "cfd/face_gather.hpp"
 
 namespace ember::cfd {
 namespace {
@@ -33,49 +36,98 @@ Vec3 face_gradient(const mesh::Mesh& m, std::span<const Vec3> grad, int f) {
   return grad[m.owner[f]] * w + grad[m.neighbour[f]] * (1.0 - w);
 }
 
+// Per-face contributions of one assembly, gathered into the cells afterwards (face_gather.hpp):
+// the owner's and the neighbour's diagonal parts and the source, which goes to the owner with
+// its sign and to the neighbour with the opposite one. Kept per thread, reused between calls.
+struct FaceParts {
+  std::vector<double> diag_owner, diag_neighbour, source;
+  void resize(const mesh::Mesh& m) {
+    diag_owner.resize(m.n_faces());
+    diag_neighbour.resize(m.n_faces());
+    source.resize(m.n_faces());
+  }
+};
+
+FaceParts& face_parts(const mesh::Mesh& m) {
+  thread_local FaceParts parts;
+  parts.resize(m);
+  return parts;
+}
+
+void gather(const mesh::Mesh& m, const FaceParts& parts, LinearSystem& sys) {
+  const int nc = m.n_cells();
+  const int* offsets = m.cell_face_offsets.data();
+  const int* faces = m.cell_faces.data();
+  const int* owner = m.owner.data();
+  const double* d_o = parts.diag_owner.data();
+  const double* d_n = parts.diag_neighbour.data();
+  const double* src = parts.source.data();
+  double* diag = sys.diag.data();
+  double* source = sys.source.data();
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < nc; ++c) {
+    double a = 0.0, b = 0.0;
+    for (int k = offsets[c]; k < offsets[c + 1]; ++k) {
+      const int f = faces[k];
+      if (owner[f] == c) {
+        a += d_o[f];
+        b += src[f];
+      } else {
+        a += d_n[f];
+        b -= src[f];
+      }
+    }
+    diag[c] += a;
+    source[c] += b;
+  }
+}
+
 }  // namespace
 
 void add_diffusion(const mesh::Mesh& m, std::span<const double> gamma,
                    const BoundaryCoefficients& bc, std::span<const Vec3> grad, LinearSystem& sys) {
   const int ni = m.n_internal_faces();
+  const int nf = m.n_faces();
+  FaceParts& parts = face_parts(m);
+  const bool correct = !grad.empty();
+#pragma omp parallel for schedule(static)
   for (int f = 0; f < ni; ++f) {
-    const int p = m.owner[f];
-    const int n = m.neighbour[f];
     const auto [delta, k] = over_relaxed(m, f);
     const double d = gamma[f] * delta;
-    sys.diag[p] += d;
-    sys.diag[n] += d;
     sys.upper[f] -= d;
     sys.lower[f] -= d;
-    if (!grad.empty()) {
-      const double correction = gamma[f] * dot(k, face_gradient(m, grad, f));
-      sys.source[p] += correction;
-      sys.source[n] -= correction;
-    }
+    parts.diag_owner[f] = d;
+    parts.diag_neighbour[f] = d;
+    parts.source[f] = correct ? gamma[f] * dot(k, face_gradient(m, grad, f)) : 0.0;
   }
-  for (int f = ni; f < m.n_faces(); ++f) {
+#pragma omp parallel for schedule(static)
+  for (int f = ni; f < nf; ++f) {
     const int b = f - ni;
     const double ga = gamma[f] * m.face_areas[f];
-    const int p = m.owner[f];
-    sys.diag[p] -= ga * bc.gradient_internal[b];
-    sys.source[p] += ga * bc.gradient_boundary[b];
-    if (!grad.empty()) {
-      sys.source[p] += ga * bc.gradient_internal[b] * dot(grad[p], boundary_skew(m, f));
+    parts.diag_owner[f] = -ga * bc.gradient_internal[b];
+    double source = ga * bc.gradient_boundary[b];
+    if (correct) {
+      source += ga * bc.gradient_internal[b] * dot(grad[m.owner[f]], boundary_skew(m, f));
     }
+    parts.source[f] = source;
   }
+  gather(m, parts, sys);
 }
 
 void diffusive_flux(const mesh::Mesh& m, std::span<const double> gamma,
                     const BoundaryCoefficients& bc, std::span<const double> phi,
                     std::span<const Vec3> grad, std::span<double> flux) {
   const int ni = m.n_internal_faces();
+  const int nf = m.n_faces();
+#pragma omp parallel for schedule(static)
   for (int f = 0; f < ni; ++f) {
     const auto [delta, k] = over_relaxed(m, f);
     double value = gamma[f] * delta * (phi[m.neighbour[f]] - phi[m.owner[f]]);
     if (!grad.empty()) value += gamma[f] * dot(k, face_gradient(m, grad, f));
     flux[f] = value;
   }
-  for (int f = ni; f < m.n_faces(); ++f) {
+#pragma omp parallel for schedule(static)
+  for (int f = ni; f < nf; ++f) {
     const int b = f - ni;
     const int p = m.owner[f];
     double value = bc.gradient_internal[b] * phi[p] + bc.gradient_boundary[b];
@@ -88,16 +140,20 @@ void add_convection(const mesh::Mesh& m, std::span<const double> mass_flux,
                     const BoundaryCoefficients& bc, const ConvectionScheme& scheme,
                     std::span<const double> phi, std::span<const Vec3> grad, LinearSystem& sys) {
   const int ni = m.n_internal_faces();
+  const int nf = m.n_faces();
   const bool correct = !scheme.is_upwind();
+  FaceParts& parts = face_parts(m);
+#pragma omp parallel for schedule(static)
   for (int f = 0; f < ni; ++f) {
     const int p = m.owner[f];
     const int n = m.neighbour[f];
     const double flux = mass_flux[f];
     // Upwind (Patankar Eq. 5.37): a_N = max(-F, 0) for the owner, max(F, 0) for the neighbour.
-    sys.diag[p] += std::max(flux, 0.0);
+    parts.diag_owner[f] = std::max(flux, 0.0);
     sys.upper[f] += std::min(flux, 0.0);
-    sys.diag[n] += std::max(-flux, 0.0);
+    parts.diag_neighbour[f] = std::max(-flux, 0.0);
     sys.lower[f] -= std::max(flux, 0.0);
+    double deferred = 0.0;
     if (correct) {
       const bool from_owner = flux >= 0.0;
       const int u = from_owner ? p : n;
@@ -107,24 +163,26 @@ void add_convection(const mesh::Mesh& m, std::span<const double> mass_flux,
       s.weight_upwind = from_owner ? m.face_weights[f] : 1.0 - m.face_weights[f];
       if (!grad.empty()) s.grad_upwind = grad[u];
       s.to_face = m.face_centres[f] - m.cell_centres[u];
-      const double deferred = flux * (scheme.face_value(s) - s.phi_upwind);
-      sys.source[p] -= deferred;
-      sys.source[n] += deferred;
+      deferred = flux * (scheme.face_value(s) - s.phi_upwind);
     }
+    parts.source[f] = -deferred;
   }
-  for (int f = ni; f < m.n_faces(); ++f) {
+#pragma omp parallel for schedule(static)
+  for (int f = ni; f < nf; ++f) {
     const int b = f - ni;
-    const int p = m.owner[f];
     const double flux = mass_flux[f];
-    sys.diag[p] += flux * bc.value_internal[b];
-    sys.source[p] -= flux * bc.value_boundary[b];
+    parts.diag_owner[f] = flux * bc.value_internal[b];
+    parts.source[f] = -flux * bc.value_boundary[b];
   }
+  gather(m, parts, sys);
 }
 
 void add_euler_ddt(const mesh::Mesh& m, std::span<const double> rho_alpha,
                    std::span<const double> rho_alpha_old, std::span<const double> phi_old,
                    double dt, LinearSystem& sys) {
-  for (int c = 0; c < m.n_cells(); ++c) {
+  const int nc = m.n_cells();
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < nc; ++c) {
     const double v = m.cell_volumes[c] / dt;
     sys.diag[c] += rho_alpha[c] * v;
     sys.source[c] += rho_alpha_old[c] * v * phi_old[c];
@@ -133,7 +191,9 @@ void add_euler_ddt(const mesh::Mesh& m, std::span<const double> rho_alpha,
 
 void add_source(const mesh::Mesh& m, std::span<const double> explicit_part,
                 std::span<const double> implicit_coefficient, LinearSystem& sys) {
-  for (int c = 0; c < m.n_cells(); ++c) {
+  const int nc = m.n_cells();
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < nc; ++c) {
     if (!explicit_part.empty()) sys.source[c] += m.cell_volumes[c] * explicit_part[c];
     if (!implicit_coefficient.empty()) sys.diag[c] += m.cell_volumes[c] * implicit_coefficient[c];
   }
@@ -141,7 +201,9 @@ void add_source(const mesh::Mesh& m, std::span<const double> explicit_part,
 
 void relax(double lambda, std::span<const double> phi_previous, LinearSystem& sys) {
   if (lambda >= 1.0) return;
-  for (std::size_t c = 0; c < sys.diag.size(); ++c) {
+  const auto nc = static_cast<std::ptrdiff_t>(sys.diag.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t c = 0; c < nc; ++c) {
     const double a = sys.diag[c] / lambda;
     sys.source[c] += (a - sys.diag[c]) * phi_previous[c];
     sys.diag[c] = a;

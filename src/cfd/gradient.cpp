@@ -72,32 +72,52 @@ LeastSquaresGradient::LeastSquaresGradient(const mesh::Mesh& m, std::vector<char
       break;
     }
   }
+  const int nc = m.n_cells();
+  offsets_.assign(nc + 1, 0);
+  for (int c = 0; c < nc; ++c) {
+    const Mat3& inv = inverse_[c];
+    for (int f : m.faces_of_cell(c)) {
+      Vec3 d = m.face_deltas[f];
+      int other = 0;
+      if (f < ni) {
+        const bool is_owner = m.owner[f] == c;
+        other = is_owner ? m.neighbour[f] : m.owner[f];
+        if (!is_owner) d = -d;
+      } else {
+        if (!use_[f - ni]) continue;
+        other = nc + (f - ni);
+      }
+      const Vec3 w = d * (1.0 / dot(d, d));
+      Vec3 coefficient{};
+      for (int i = 0; i < 3; ++i) {
+        coefficient[i] = inv[3 * i] * w[0] + inv[3 * i + 1] * w[1] + inv[3 * i + 2] * w[2];
+      }
+      other_.push_back(other);
+      coefficient_.push_back(coefficient);
+    }
+    offsets_[c + 1] = static_cast<int>(other_.size());
+  }
 }
 
 void LeastSquaresGradient::compute(std::span<const double> phi,
                                    std::span<const double> phi_boundary,
                                    std::span<Vec3> grad) const {
-  const mesh::Mesh& m = *mesh_;
-  const int ni = m.n_internal_faces();
-  for (int c = 0; c < m.n_cells(); ++c) {
-    Vec3 rhs{};
-    for (int f : m.faces_of_cell(c)) {
-      double dphi = 0.0;
-      Vec3 d = m.face_deltas[f];
-      if (f < ni) {
-        const bool is_owner = m.owner[f] == c;
-        dphi = (is_owner ? phi[m.neighbour[f]] : phi[m.owner[f]]) - phi[c];
-        if (!is_owner) d = -d;
-      } else {
-        if (!use_[f - ni]) continue;
-        dphi = phi_boundary[f - ni] - phi[c];
-      }
-      rhs += d * (dphi / dot(d, d));
+  const int nc = mesh_->n_cells();
+  const int* offsets = offsets_.data();
+  const int* other = other_.data();
+  const Vec3* coefficient = coefficient_.data();
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < nc; ++c) {
+    const double phi_c = phi[c];
+    double g0 = 0.0, g1 = 0.0, g2 = 0.0;
+    for (int e = offsets[c]; e < offsets[c + 1]; ++e) {
+      const int k = other[e];
+      const double dphi = (k < nc ? phi[k] : phi_boundary[k - nc]) - phi_c;
+      g0 += coefficient[e][0] * dphi;
+      g1 += coefficient[e][1] * dphi;
+      g2 += coefficient[e][2] * dphi;
     }
-    const Mat3& inv = inverse_[c];
-    for (int i = 0; i < 3; ++i) {
-      grad[c][i] = inv[3 * i] * rhs[0] + inv[3 * i + 1] * rhs[1] + inv[3 * i + 2] * rhs[2];
-    }
+    grad[c] = Vec3{{g0, g1, g2}};
   }
 }
 

@@ -5,7 +5,9 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
+#include <algorithm>
 #include <array>
+#include <span>
 #include <type_traits>
 
 #include "core/error.hpp"
@@ -68,9 +70,17 @@ class EigenDirectSolver final : public LinearSolver {
       solver_.analyzePattern(a);
       analysed_ = true;
       non_zeros_ = a.nonZeros();
+      factored_.clear();
     }
-    solver_.factorize(a);
+    // The same matrix again (the non-orthogonal correctors of one pressure equation): keep the
+    // factors. The comparison is exact, so the result is the same as refactorising.
+    const std::span<const double> values(a.valuePtr(), static_cast<std::size_t>(a.nonZeros()));
+    if (!std::equal(values.begin(), values.end(), factored_.begin(), factored_.end())) {
+      solver_.factorize(a);
+      factored_.assign(values.begin(), values.end());
+    }
     if (solver_.info() != Eigen::Success) {
+      factored_.clear();
       throw RunError(
           fmt::format("cfd: the {} factorisation failed on the {} equation (singular "
                       "matrix?)",
@@ -93,6 +103,98 @@ class EigenDirectSolver final : public LinearSolver {
   EigenSolver solver_;
   bool analysed_ = false;
   Eigen::Index non_zeros_ = 0;
+  std::vector<double> factored_;  // values of the matrix the factors are of
+};
+
+// Conjugate gradients preconditioned by the sparse Cholesky factors (LDL^T, AMD ordering) of an
+// earlier matrix of the same pattern. The pressure matrix of a transient run changes little from
+// one step to the next (its coefficients are alpha_f rho rAtU_f, and rAtU is close to dt / rho
+// when dt is small), so the factors of an earlier step make CG converge in one to three
+// iterations, each a pair of triangular solves: cheaper than a new factorisation. The factors
+// are renewed when a solve needed more than kRefreshIterations, or failed to converge in
+// kMaxLaggedIterations (then at once, and CG goes on with the new factors). Deterministic: the
+// refresh depends only on the iteration counts. Symmetric positive (semi-)definite matrices.
+class LaggedCholeskyCg final : public LinearSolver {
+ public:
+  explicit LaggedCholeskyCg(const LinearSolverSettings& s) : settings_(s) {}
+
+  SolveReport solve(const SparseMatrix& a, const Vector& b, Vector& x,
+                    std::string_view what) override {
+    if (!analysed_ || a.nonZeros() != non_zeros_) {
+      factors_.analyzePattern(a);
+      analysed_ = true;
+      non_zeros_ = a.nonZeros();
+      stale_ = true;
+    }
+    if (stale_) refactor(a, what);
+    const double b_norm = b.norm();
+    if (b_norm == 0.0) {
+      x.setZero();
+      return {0, 0.0};
+    }
+    const double target = settings_.tolerance * b_norm;
+    r_.noalias() = b - a * x;
+    double r_norm = r_.norm();
+    int iterations = 0;
+    int since_refresh = 0;
+    while (r_norm > target) {
+      if (iterations >= settings_.max_iterations) {
+        throw RunError(fmt::format(
+            "cfd: the {} solver did not converge on the {} equation: relative residual {:.3e} "
+            "after {} iterations (tolerance {:.1e})",
+            settings_.type, what, r_norm / b_norm, iterations, settings_.tolerance));
+      }
+      if (since_refresh == kMaxLaggedIterations) {
+        // The factors are too far from this matrix: new ones, and CG restarts from x.
+        refactor(a, what);
+        since_refresh = 0;
+      }
+      if (since_refresh == 0) {
+        z_ = factors_.solve(r_);
+        p_ = z_;
+        rz_ = r_.dot(z_);
+      }
+      q_.noalias() = a * p_;
+      const double step = rz_ / p_.dot(q_);
+      x += step * p_;
+      r_ -= step * q_;
+      r_norm = r_.norm();
+      ++iterations;
+      ++since_refresh;
+      if (r_norm <= target) break;
+      z_ = factors_.solve(r_);
+      const double rz_new = r_.dot(z_);
+      p_ = z_ + (rz_new / rz_) * p_;
+      rz_ = rz_new;
+    }
+    if (!std::isfinite(r_norm)) {
+      throw RunError(
+          fmt::format("cfd: the {} solver diverged on the {} equation", settings_.type, what));
+    }
+    stale_ = iterations > kRefreshIterations;
+    return {iterations, r_norm / b_norm};
+  }
+
+ private:
+  static constexpr int kRefreshIterations = 3;
+  static constexpr int kMaxLaggedIterations = 8;
+
+  void refactor(const SparseMatrix& a, std::string_view what) {
+    factors_.factorize(a);
+    if (factors_.info() != Eigen::Success) {
+      throw RunError(
+          fmt::format("cfd: the {} factorisation failed on the {} equation (matrix not positive?)",
+                      settings_.type, what));
+    }
+    stale_ = false;
+  }
+
+  LinearSolverSettings settings_;
+  Eigen::SimplicialLDLT<SparseMatrix> factors_;
+  bool analysed_ = false, stale_ = true;
+  Eigen::Index non_zeros_ = 0;
+  Vector r_, z_, p_, q_;
+  double rz_ = 0.0;
 };
 
 template <class EigenSolver>
@@ -116,13 +218,17 @@ struct Entry {
 };
 
 // The registry: one line per solver.
-const std::array<Entry, 6> kSolvers{{
+const std::array<Entry, 7> kSolvers{{
     {"bicgstab_ilu", make<Eigen::BiCGSTAB<SparseMatrix, Ilu>>},
     {"bicgstab_diagonal", make<Eigen::BiCGSTAB<SparseMatrix, Jacobi>>},
     {"cg_ic", make<Eigen::ConjugateGradient<SparseMatrix, kFull, Ic>>},
     {"cg_diagonal", make<Eigen::ConjugateGradient<SparseMatrix, kFull, Jacobi>>},
     {"direct_ldlt", make_direct<Eigen::SimplicialLDLT<SparseMatrix>>},
     {"direct_lu", make_direct<Eigen::SparseLU<SparseMatrix>>},
+    {"cg_lagged_cholesky",
+     [](const LinearSolverSettings& s) -> std::unique_ptr<LinearSolver> {
+       return std::make_unique<LaggedCholeskyCg>(s);
+     }},
 }};
 
 }  // namespace

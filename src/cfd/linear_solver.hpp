@@ -6,6 +6,8 @@
 //   cg_diagonal        conjugate gradient + Jacobi
 //   direct_ldlt        sparse Cholesky (LDL^T, AMD ordering; symmetric matrices: pressure)
 //   direct_lu          sparse LU (COLAMD ordering; any matrix)
+//   cg_lagged_cholesky conjugate gradient preconditioned by the LDL^T factors of an earlier
+//                      matrix, renewed when CG slows down (transient pressure; symmetric)
 // Usage (YAML, when the case file grows a solver block):
 //   pressure_solver: {type: cg_ic, tolerance: 1.0e-8, max_iterations: 1000}
 // The tolerance is relative: |b - A x|_2 <= tolerance |b|_2 (Eigen's criterion; the direct

@@ -17,33 +17,52 @@ void LinearSystem::clear() {
 
 void LinearSystem::multiply_off_diagonal(const mesh::Mesh& m, std::span<const double> x,
                                          std::span<double> y) const {
-  std::ranges::fill(y, 0.0);
-  for (int f = 0; f < m.n_internal_faces(); ++f) {
-    const int p = m.owner[f];
-    const int n = m.neighbour[f];
-    y[p] += upper[f] * x[n];
-    y[n] += lower[f] * x[p];
+  // Row P: sum over the internal faces of P of the coefficient of the other cell (upper where
+  // P owns the face, lower where it is the neighbour), as a gather per row.
+  const int nc = m.n_cells();
+  const int ni = m.n_internal_faces();
+  const int* offsets = m.cell_face_offsets.data();
+  const int* faces = m.cell_faces.data();
+  const int* owner = m.owner.data();
+  const int* neighbour = m.neighbour.data();
+  const double* up = upper.data();
+  const double* low = lower.data();
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < nc; ++c) {
+    double sum = 0.0;
+    for (int k = offsets[c]; k < offsets[c + 1]; ++k) {
+      const int f = faces[k];
+      if (f >= ni) continue;
+      sum += owner[f] == c ? up[f] * x[neighbour[f]] : low[f] * x[owner[f]];
+    }
+    y[c] = sum;
   }
 }
 
 void LinearSystem::multiply(const mesh::Mesh& m, std::span<const double> x,
                             std::span<double> y) const {
   multiply_off_diagonal(m, x, y);
-  for (int c = 0; c < m.n_cells(); ++c) y[c] += diag[c] * x[c];
+  const int nc = m.n_cells();
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < nc; ++c) y[c] += diag[c] * x[c];
 }
 
 double LinearSystem::normalised_residual(const mesh::Mesh& m, std::span<const double> x) const {
   const int n = m.n_cells();
-  std::vector<double> ax(n), axbar(n);
+  // A xbar for the uniform field xbar is xbar times the row sums: one product, not two.
+  thread_local std::vector<double> ax, row_sum, ones;
+  ax.resize(n);
+  row_sum.resize(n);
+  ones.assign(n, 1.0);
   multiply(m, x, ax);
+  multiply(m, ones, row_sum);
   const double xbar = std::accumulate(x.begin(), x.end(), 0.0) / n;
-  const std::vector<double> xb(n, xbar);
-  multiply(m, xb, axbar);
   double residual = 0.0;
   double norm = 0.0;
   for (int c = 0; c < n; ++c) {
+    const double axbar = row_sum[c] * xbar;
     residual += std::abs(source[c] - ax[c]);
-    norm += std::abs(ax[c] - axbar[c]) + std::abs(source[c] - axbar[c]);
+    norm += std::abs(ax[c] - axbar) + std::abs(source[c] - axbar);
   }
   return residual / (norm + 1e-300);
 }
@@ -86,12 +105,17 @@ SparsityPattern::SparsityPattern(const mesh::Mesh& m) {
 void SparsityPattern::fill(const LinearSystem& system, SparseMatrix& a) const {
   if (a.nonZeros() != pattern_.nonZeros() || !a.isCompressed()) a = pattern_;
   double* values = a.valuePtr();
-  for (std::size_t c = 0; c < diag_position_.size(); ++c) {
-    values[diag_position_[c]] = system.diag[c];
-  }
-  for (std::size_t f = 0; f < upper_position_.size(); ++f) {
-    values[upper_position_[f]] = system.upper[f];
-    values[lower_position_[f]] = system.lower[f];
+  const auto nc = static_cast<std::ptrdiff_t>(diag_position_.size());
+  const auto ni = static_cast<std::ptrdiff_t>(upper_position_.size());
+#pragma omp parallel
+  {
+#pragma omp for schedule(static) nowait
+    for (std::ptrdiff_t c = 0; c < nc; ++c) values[diag_position_[c]] = system.diag[c];
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t f = 0; f < ni; ++f) {
+      values[upper_position_[f]] = system.upper[f];
+      values[lower_position_[f]] = system.lower[f];
+    }
   }
 }
 

@@ -17,9 +17,16 @@ double log_law_u_plus(double y_plus, double kappa, double e) {
 }
 
 double log_law_switch_y_plus(double kappa, double e) {
+  // The wall loops ask for the same constants on every face: remember the last answer (50
+  // logarithms otherwise, per face and step).
+  thread_local double last_kappa = -1.0, last_e = -1.0, last_y = 0.0;
+  if (kappa == last_kappa && e == last_e) return last_y;
   // Fixed point of y+ = ln(E y+) / kappa; the map contracts (derivative 1 / (kappa y+) < 1/4).
   double y = 11.0;
   for (int i = 0; i < 50; ++i) y = log_law_u_plus(y, kappa, e);
+  last_kappa = kappa;
+  last_e = e;
+  last_y = y;
   return y;
 }
 
@@ -49,12 +56,19 @@ double jayatilleke_p(double prandtl, double prandtl_turbulent) {
 
 double thermal_wall_function_t_plus(double y_plus, double prandtl, double prandtl_turbulent,
                                     double kappa, double e) {
-  const double p = jayatilleke_p(prandtl, prandtl_turbulent);
-  // Thermal sublayer edge: Pr y = Pr_t (ln(E y)/kappa + P), by fixed-point iteration on the
-  // log side (as OpenFOAM's alphatJayatillekeWallFunction does for yPlusTherm).
-  double y = 11.0;
-  for (int i = 0; i < 50; ++i) {
-    y = std::max(1.0, prandtl_turbulent * (log_law_u_plus(y, kappa, e) + p) / prandtl);
+  // The same constants on every wall face: keep the last P and sublayer edge.
+  thread_local std::array<double, 4> last_inputs{-1.0, -1.0, -1.0, -1.0};
+  thread_local double p = 0.0, y = 0.0;
+  const std::array<double, 4> inputs{prandtl, prandtl_turbulent, kappa, e};
+  if (inputs != last_inputs) {
+    p = jayatilleke_p(prandtl, prandtl_turbulent);
+    // Thermal sublayer edge: Pr y = Pr_t (ln(E y)/kappa + P), by fixed-point iteration on the
+    // log side (as OpenFOAM's alphatJayatillekeWallFunction does for yPlusTherm).
+    y = 11.0;
+    for (int i = 0; i < 50; ++i) {
+      y = std::max(1.0, prandtl_turbulent * (log_law_u_plus(y, kappa, e) + p) / prandtl);
+    }
+    last_inputs = inputs;
   }
   return y_plus < y ? prandtl * y_plus : prandtl_turbulent * (log_law_u_plus(y_plus, kappa, e) + p);
 }
@@ -165,9 +179,9 @@ class KEpsilon final : public TurbulenceModel {
         fluid_(fluid),
         settings_(settings),
         k_(m, scalar_specs(specs, settings.constants, false),
-           {"upwind", settings.solver, settings.relaxation}),
+           {"upwind", settings.solver, settings.relaxation, "k"}),
         eps_(m, scalar_specs(specs, settings.constants, true),
-             {"upwind", settings.solver, settings.relaxation}),
+             {"upwind", settings.solver, settings.relaxation, "epsilon"}),
         mu_t_(m.n_cells(), 0.0),
         walls_(wall_faces(m, specs)) {
     check_types(m, specs);
