@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -241,6 +242,55 @@ void check_bit_identical_resume(int threads) {
 
 TEST(RunControl, ResumeIsBitIdenticalOneThread) { check_bit_identical_resume(1); }
 TEST(RunControl, ResumeIsBitIdenticalTwoThreads) { check_bit_identical_resume(2); }
+
+// The same with the gas on (the quick case's gas, inlet 1.2 m/s, k-epsilon, energy, a hot tube):
+// particles, gas fields, tube statistics, probes.csv, tube_profile.csv and the gas series of a
+// run stopped at T/2 and resumed equal those of the run done in one go, bit for bit.
+void check_bit_identical_coupled_resume(int threads) {
+  const fs::path dir = test_folder();
+  write_bed(dir / "bed.h5", 2100);
+  const std::string gas =
+      "gas:\n"
+      "  boundaries:\n"
+      "    - {patch: inlet, type: velocity_inlet, velocity: [0.0, 1.2], temperature: 273}\n"
+      "    - {patch: outlet, type: pressure_outlet}\n"
+      "    - {patch: walls, type: wall}\n"
+      "    - {patch: tube, type: wall, temperature: 373.0}\n"
+      "tube: {patch: tube, centre: [0.03, 0.035], statistics_start: 0.001, probes_interval: "
+      "2.0e-4}\n";
+  const fs::path c = write_case(dir, "coupled", 0.004,
+                                gas +
+                                    "output: {particles_interval: 0.0015, gas_interval: 0.0015}\n"
+                                    "checkpoint: {interval: 0.001, keep: 2}\n");
+  const std::string t = " --threads " + std::to_string(threads);
+  const Result full = ember("run " + c.string() + " -o " + (dir / "full").string() + t);
+  ASSERT_EQ(full.code, 0) << full.output;
+  const Result half =
+      ember("run " + c.string() + " -o " + (dir / "split").string() + " --until 0.002" + t);
+  ASSERT_EQ(half.code, 4) << half.output;
+  const Result rest = ember("resume " + (dir / "split").string() + t);
+  ASSERT_EQ(rest.code, 0) << rest.output;
+
+  const auto a = io::list_checkpoints(dir / "full");
+  const auto b = io::list_checkpoints(dir / "split");
+  ASSERT_FALSE(a.empty());
+  ASSERT_FALSE(b.empty());
+  EXPECT_EQ(a.back().filename(), "checkpoint_0000000800.h5");
+  EXPECT_EQ(b.back().filename(), a.back().filename());
+  const io::CheckpointData ca = io::read_checkpoint(a.back());
+  expect_same_state(ca, io::read_checkpoint(b.back()));
+  EXPECT_EQ(ca.restart.extras.real.count("gas/ux"), 1U);
+  EXPECT_EQ(ca.restart.extras.real.count("tube/sums"), 1U);
+  for (const char* file : {"probes.csv", "tube_profile.csv", "gas.pvd"}) {
+    EXPECT_EQ(read_text(dir / "full" / file), read_text(dir / "split" / file)) << file;
+  }
+  // One probe row per 2e-4 s from t = 0 of the run phase to 0.004 s, and the header.
+  const std::string probes = read_text(dir / "full/probes.csv");
+  EXPECT_EQ(std::count(probes.begin(), probes.end(), '\n'), 1 + 21);
+}
+
+TEST(RunControl, CoupledResumeIsBitIdenticalOneThread) { check_bit_identical_coupled_resume(1); }
+TEST(RunControl, CoupledResumeIsBitIdenticalTwoThreads) { check_bit_identical_coupled_resume(2); }
 
 // A checkpoint of another case, of another version of the same case, or damaged is refused
 // with exit code 2 and a message that says why; the folder's run is left as it was.
