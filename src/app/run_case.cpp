@@ -500,14 +500,18 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
     progress(k);
   }
   clear_progress();
-  if (exit_code == exit_stopped) return exit_code;
+  const bool stopped = exit_code == exit_stopped;
   const double run_seconds = run_clock.seconds();
-  snapshots.write(solver.time());
-  if (gas) gas->finish();
+  if (!stopped) {
+    snapshots.write(solver.time());
+    if (gas) gas->finish();
+  }
 
+  // summary.json, also when stopped (then "finished": false): the figures so far.
   const double particles = static_cast<double>(solver.particles().size());
-  const double done_steps = static_cast<double>(until_step - first_step);
+  const double done_steps = static_cast<double>(state.run_step - first_step);
   const double rate = done_steps > 0 ? particles * done_steps / run_seconds : 0.0;
+  const double simulated = done_steps * dt;
   std::string walls_json;
   for (std::size_t w = 0; w < setup.walls.walls.size(); ++w) {
     walls_json += fmt::format("{}    \"{}\": {:.9g}", w ? ",\n" : "", setup.walls.walls[w].name,
@@ -519,13 +523,17 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
         "  \"settle_time\": {:.9g},\n  \"settle_mean_kinetic_energy\": {:.9g},\n"
         "  \"wall_seconds\": {:.6g},\n  \"threads\": {},\n"
         "  \"particle_steps_per_second\": {:.6g},\n  \"neighbour_rebuilds\": {},\n"
-        "  \"resumed\": {},\n"
+        "  \"resumed\": {},\n  \"finished\": {},\n  \"run_phase_time\": {:.9g},\n"
+        "  \"simulated_seconds_per_wall_hour\": {:.6g},\n"
         "  \"wall_heat_rate_into_particles_W\": {{\n{}\n  }}{}\n}}\n",
         c.name, solver.particles().size(), solver.time(), solver.step_count(), state.settle_time,
         state.settle_mean_kinetic_energy, wall_clock.seconds(), omp_get_max_threads(), rate,
-        solver.statistics().rebuilds, resuming ? "true" : "false", walls_json,
+        solver.statistics().rebuilds, resuming ? "true" : "false", stopped ? "false" : "true",
+        static_cast<double>(state.run_step) * dt,
+        run_seconds > 0 ? simulated / run_seconds * 3600.0 : 0.0, walls_json,
         gas ? ",\n" + gas->summary_json() : std::string());
   });
+  if (stopped) return exit_code;
   log->info(
       "done: t = {:.4f} s, {} steps in {:.1f} s; {:.3g} particle-steps/s over the run "
       "phase; {} snapshots",
