@@ -110,7 +110,7 @@ def cells_holding(gas, xy):
     starts = np.concatenate([[0], offsets[:-1]])
     sums = np.add.reduceat(points[connectivity], starts, axis=0)
     centres = sums / (offsets - starts)[:, None]
-    reach = 2.0 * np.sqrt(np.mean(np.ptp(points, axis=0).prod() / len(offsets)))
+    reach = np.sqrt(np.ptp(points, axis=0).prod() / len(offsets))  # a mean cell size
     cells = np.full(len(xy), -1)
     for at in range(0, len(xy), 512):  # in blocks: a (512, cells) distance table at a time
         d2 = ((xy[at:at + 512, None, :] - centres[None, :, :]) ** 2).sum(axis=2)
@@ -143,12 +143,17 @@ def round_speed(speed):
     return max(m * decade for m in (1.0, 2.0, 5.0) if m * decade <= speed * (1 + 1e-9))
 
 
-def draw_gas(ax, gas_path, spacing_mm, scale_mm):
-    """Draws the gas velocity arrows of gas_path on ax (mm), with a key; returns the gas time."""
-    gas = read_vtp(gas_path)
+def read_gas(path):
+    """The arrays of a gas .vtu written by ember; exits with a message when it lacks some."""
+    gas = read_vtp(path)
     for name in ("u_x", "u_y", "Points", "connectivity", "offsets"):
         if name not in gas:
-            sys.exit(f"{gas_path}: no array '{name}' (not a gas .vtu written by ember?)")
+            sys.exit(f"{path}: no array '{name}' (not a gas .vtu written by ember?)")
+    return gas
+
+
+def draw_gas(ax, gas, spacing_mm, scale_mm):
+    """Draws the gas velocity arrows on ax (mm), with a key; returns the gas time or None."""
     mm = 1e3
     if spacing_mm is None:  # 4 mm, or 30 arrows across a wider bed
         spacing_mm = max(4.0, np.ptp(gas["Points"][:, 0]) * mm / 30)
@@ -202,8 +207,12 @@ def main(argv=None):
         field = np.linalg.norm(field, axis=1)
     walls = read_walls(args.walls) * mm if args.walls else np.zeros((0, 2, 2))
 
+    gas = read_gas(args.gas) if args.gas else None
+    gas_points = gas["Points"][:, :2] * mm if gas is not None else np.zeros((0, 2))
+
     # Extent of everything drawn, with a margin: EllipseCollection does not autoscale.
-    points = [xy - diameter[:, None] / 2, xy + diameter[:, None] / 2, walls.reshape(-1, 2)]
+    points = [xy - diameter[:, None] / 2, xy + diameter[:, None] / 2, walls.reshape(-1, 2),
+              gas_points]
     points = np.concatenate([p for p in points if len(p)]) if any(len(p) for p in points) \
         else np.array([[0.0, 0.0], [1.0, 1.0]])
     low, high = points.min(axis=0), points.max(axis=0)
@@ -227,7 +236,7 @@ def main(argv=None):
     if len(walls):
         ax.add_collection(LineCollection(walls, colors="black", linewidths=1.0))
 
-    gas_time = draw_gas(ax, args.gas, args.arrow_spacing, args.arrow_scale) if args.gas else None
+    gas_time = draw_gas(ax, gas, args.arrow_spacing, args.arrow_scale) if gas is not None else None
 
     ax.set_xlim(low[0] - margin, high[0] + margin)
     ax.set_ylim(low[1] - margin, high[1] + margin)

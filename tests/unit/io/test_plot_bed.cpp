@@ -1,11 +1,14 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <fstream>
 #include <string>
 
 #include "io/segments_csv.hpp"
+#include "io/vtk_mesh.hpp"
 #include "io/vtk_particles.hpp"
 #include "io_test_support.hpp"
+#include "mesh/mesh_builder.hpp"
 
 namespace ember::io {
 namespace {
@@ -53,6 +56,97 @@ TEST(PlotBed, DrawsAPngFromOurVtpAndWalls) {
   const std::string bytes = test::read_bytes(png);
   EXPECT_EQ(bytes.substr(0, 8), "\x89PNG\r\n\x1a\n");
   EXPECT_GT(bytes.size(), 20'000u) << "a picture of 400 coloured circles is not this small";
+}
+
+// Runs a tools/ script with arguments, its output into folder/log.txt; returns the exit status.
+int run_tool(const std::string& python, const std::string& script, const std::string& arguments,
+             const std::filesystem::path& folder) {
+  const std::string command = python + " " + EMBER_SOURCE_DIR + "/tools/" + script + " " +
+                              arguments + " > " + (folder / "log.txt").string() + " 2>&1";
+  return std::system(command.c_str());
+}
+
+// A PNG of some size: the signature, and more bytes than an empty picture takes.
+void expect_png(const std::filesystem::path& png, std::size_t at_least) {
+  ASSERT_TRUE(std::filesystem::exists(png)) << png;
+  const std::string bytes = test::read_bytes(png);
+  EXPECT_EQ(bytes.substr(0, 8), "\x89PNG\r\n\x1a\n") << png;
+  EXPECT_GT(bytes.size(), at_least) << png;
+}
+
+// plot_bed.py --gas: arrows from the cells of a gas .vtu (quadrilaterals here) over the particles.
+TEST(PlotBed, DrawsGasArrowsFromOurVtu) {
+  const std::string python = python_with_matplotlib();
+  if (python.empty()) GTEST_SKIP() << "no python3 with numpy and matplotlib";
+  const auto folder = test::fresh_folder();
+  dem::ParticleStore<2> particles;
+  for (int i = 0; i < 100; ++i) {
+    const double x = 0.005 + 0.007 * (i % 20), y = 0.005 + 0.007 * (i / 20);
+    particles.add(i, Vec2{{x, y}}, 0.003, 1e-4, 1e-10, 0.08, 273.0 + 100.0 * y / 0.14);
+  }
+  write_particles_vtp(folder / "p.vtp", particles, 0.5);
+  const mesh::Mesh m = mesh::make_rectangle_mesh(15, 20, 0.15, 0.2);
+  std::vector<double> u_x, u_y;
+  for (int c = 0; c < m.n_cells(); ++c) {  // a swirl: every arrow a different direction
+    const double x = 0.01 * (c % 15) - 0.07, y = 0.01 * (c / 15) - 0.1;
+    u_x.push_back(-10.0 * y);
+    u_y.push_back(10.0 * x);
+  }
+  write_mesh_vtu(folder / "gas.vtu", m, {{"u_x", &u_x}, {"u_y", &u_y}}, 0.5);
+
+  const std::string common = (folder / "p.vtp").string() + " --title 'gas test'";
+  ASSERT_EQ(run_tool(python, "plot_bed.py", common + " -o " + (folder / "bare.png").string(),
+                     folder),
+            0)
+      << test::read_bytes(folder / "log.txt");
+  ASSERT_EQ(run_tool(python, "plot_bed.py",
+                     common + " --gas " + (folder / "gas.vtu").string() + " -o " +
+                         (folder / "gas.png").string(),
+                     folder),
+            0)
+      << test::read_bytes(folder / "log.txt");
+  expect_png(folder / "gas.png", 20'000u);
+  EXPECT_GT(test::read_bytes(folder / "gas.png").size(),
+            test::read_bytes(folder / "bare.png").size() + 10'000u)
+      << "300 arrows add more than this to the picture";
+  // A .vtp given as the gas file has no u_x: refused, with a message naming the array.
+  EXPECT_NE(run_tool(python, "plot_bed.py",
+                     common + " --gas " + (folder / "p.vtp").string() + " -o " +
+                         (folder / "bad.png").string(),
+                     folder),
+            0);
+  EXPECT_NE(test::read_bytes(folder / "log.txt").find("u_x"), std::string::npos);
+}
+
+// tools/plot_tube.py on a tiny run folder: probes.csv and tube_profile.csv as ember writes them.
+TEST(PlotTube, DrawsProbesAndProfilePngs) {
+  const std::string python = python_with_matplotlib();
+  if (python.empty()) GTEST_SKIP() << "no python3 with numpy and matplotlib";
+  const auto folder = test::fresh_folder();
+  {
+    std::ofstream probes(folder / "probes.csv");
+    probes << "time,bed_temperature";
+    for (const char* a : {"7.5", "52.5", "97.5", "142.5", "187.5"})
+      probes << ",solids_fraction_" << a << ",h_gas_" << a << ",h_particle_" << a;
+    probes << "\n";
+    for (int row = 0; row < 6; ++row) {
+      probes << 0.3 + 0.001 * row << ",273.1";
+      for (int a = 0; a < 5; ++a)
+        probes << "," << 0.1 * a + 0.01 * row << "," << 30 + 5 * a + row << "," << 0.5 * a;
+      probes << "\n";
+    }
+    std::ofstream profile(folder / "tube_profile.csv");
+    profile << "# time averages over 6 gas steps from run-phase time 0 s; T_wall 373 K, mean "
+               "T_bed 273.1 K; angle clockwise from the top of the tube [deg]\n"
+               "angle,solids_fraction,h_gas,h_particle\n";
+    for (int b = 0; b < 24; ++b)
+      profile << 7.5 + 15 * b << "," << 0.2 + 0.01 * b << "," << 40 + (b % 12) << ","
+              << 0.1 * b << "\n";
+  }
+  ASSERT_EQ(run_tool(python, "plot_tube.py", folder.string(), folder), 0)
+      << test::read_bytes(folder / "log.txt");
+  expect_png(folder / "probes.png", 20'000u);
+  expect_png(folder / "tube_profile.png", 20'000u);
 }
 
 }  // namespace
