@@ -95,9 +95,8 @@ TEST(PlotBed, DrawsGasArrowsFromOurVtu) {
   write_mesh_vtu(folder / "gas.vtu", m, {{"u_x", &u_x}, {"u_y", &u_y}}, 0.5);
 
   const std::string common = (folder / "p.vtp").string() + " --title 'gas test'";
-  ASSERT_EQ(run_tool(python, "plot_bed.py", common + " -o " + (folder / "bare.png").string(),
-                     folder),
-            0)
+  ASSERT_EQ(
+      run_tool(python, "plot_bed.py", common + " -o " + (folder / "bare.png").string(), folder), 0)
       << test::read_bytes(folder / "log.txt");
   ASSERT_EQ(run_tool(python, "plot_bed.py",
                      common + " --gas " + (folder / "gas.vtu").string() + " -o " +
@@ -140,13 +139,56 @@ TEST(PlotTube, DrawsProbesAndProfilePngs) {
                "T_bed 273.1 K; angle clockwise from the top of the tube [deg]\n"
                "angle,solids_fraction,h_gas,h_particle\n";
     for (int b = 0; b < 24; ++b)
-      profile << 7.5 + 15 * b << "," << 0.2 + 0.01 * b << "," << 40 + (b % 12) << ","
-              << 0.1 * b << "\n";
+      profile << 7.5 + 15 * b << "," << 0.2 + 0.01 * b << "," << 40 + (b % 12) << "," << 0.1 * b
+              << "\n";
   }
   ASSERT_EQ(run_tool(python, "plot_tube.py", folder.string(), folder), 0)
       << test::read_bytes(folder / "log.txt");
   expect_png(folder / "probes.png", 20'000u);
   expect_png(folder / "tube_profile.png", 20'000u);
+}
+
+// tools/plot_sweep.py on a parent folder holding two of the five cases: the velocity and the
+// diameter come from the resolved case in run.log, the missing cases are named.
+TEST(PlotSweep, DrawsFiguresAndTableFromASubsetOfCases) {
+  const std::string python = python_with_matplotlib();
+  if (python.empty()) GTEST_SKIP() << "no python3 with numpy and matplotlib";
+  const auto folder = test::fresh_folder();
+  struct Run {
+    const char* name;
+    const char* diameter;
+    double h_gas;
+  };
+  for (const Run& run : {Run{"case1", "0.001", 95.0}, Run{"case4", "0.0015", 70.0}}) {
+    const auto dir = folder / "runs" / run.name;
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "summary.json")
+        << "{\"case\": \"" << run.name << "\", \"time\": 20, \"tube\": {\"statistics_start\": 10, "
+        << "\"statistics_end\": 20, \"samples\": 200000, \"wall_temperature\": 373, "
+        << "\"bed_temperature\": 300, \"solids_fraction\": 0.3, \"h_gas\": " << run.h_gas
+        << ", \"h_particle\": 1.2}}\n";
+    // The head of run.log: the resolved case between two log lines, as ember run writes it.
+    const std::string yaml = std::string("name: \"") + run.name +
+                             "\"\nparticles:\n  diameter: " + run.diameter +
+                             "\n  density: 2600\n"
+                             "gas:\n  boundaries:\n"
+                             "    - patch: \"outlet\"\n      type: pressure_outlet\n"
+                             "    - patch: \"inlet\"\n      type: velocity_inlet\n"
+                             "      velocity: [0, 1.2]\n      temperature: 273\n"
+                             "coupling:\n  dem_steps: 10\n\n";
+    std::ofstream(dir / "run.log") << "[10:00:00] ember run case.yaml -> out (2 threads)\n"
+                                   << "[10:00:00] resolved case:\n"
+                                   << yaml << "[10:00:01] mesh bed.geo: 7842 cells\n";
+  }
+  ASSERT_EQ(run_tool(python, "plot_sweep.py", (folder / "runs").string(), folder), 0)
+      << test::read_bytes(folder / "log.txt");
+  const std::string log = test::read_bytes(folder / "log.txt");
+  EXPECT_NE(log.find("missing from the sweep: case 2, case 3, case 5"), std::string::npos) << log;
+  expect_png(folder / "runs" / "fig14.png", 20'000u);
+  expect_png(folder / "runs" / "fig15.png", 20'000u);
+  const std::string table = test::read_bytes(folder / "runs" / "sweep.csv");
+  EXPECT_NE(table.find("case1,1,"), std::string::npos) << table;
+  EXPECT_NE(table.find(",1.2,0.0015,200000,"), std::string::npos) << table;
 }
 
 }  // namespace
