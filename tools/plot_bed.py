@@ -3,6 +3,7 @@
 
 Usage:
     plot_bed.py PARTICLES.vtp [--walls walls.csv] -o bed.png [--title T] [--field temperature]
+                [--ylim LOW_MM HIGH_MM]
                 [--gas GAS.vtu [--arrow-spacing MM] [--arrow-scale MM_PER_M_S]]
 
 Reads the .vtp that ember writes (VTK XML PolyData, raw appended binary, UInt64 headers) with
@@ -164,8 +165,8 @@ def draw_gas(ax, gas, spacing_mm, scale_mm):
         scale_mm = spacing_mm / (fast if fast > 0 else 1.0)
     arrows = ax.quiver(xy[:, 0] * mm, xy[:, 1] * mm, velocity[:, 0], velocity[:, 1],
                        angles="xy", scale_units="xy", scale=1.0 / scale_mm, color="black",
-                       width=0.0025, headwidth=3.5, headlength=4.0, headaxislength=3.5,
-                       zorder=3)
+                       units="xy", width=0.06 * spacing_mm, headwidth=3.5, headlength=4.0,
+                       headaxislength=3.5, zorder=3)
     key = round_speed(fast)
     label = ax.quiverkey(arrows, 0.12, 0.975, key, f"gas {key:g} m/s", labelpos="E",
                          coordinates="axes", fontproperties={"size": 8}, zorder=5)
@@ -185,6 +186,8 @@ def main(argv=None):
     parser.add_argument("--vmin", type=float, help="low end of the colour scale")
     parser.add_argument("--vmax", type=float, help="high end of the colour scale")
     parser.add_argument("--dpi", type=int, default=200)
+    parser.add_argument("--ylim", type=float, nargs=2, metavar=("LOW", "HIGH"),
+                        help="show only this range of heights [mm] (default: everything)")
     parser.add_argument("--gas", help="gas .vtu written by ember: velocity arrows over the bed")
     parser.add_argument("--arrow-spacing", type=float,
                         help="distance between gas arrows [mm] (default 4, or a thirtieth of "
@@ -216,6 +219,8 @@ def main(argv=None):
     points = np.concatenate([p for p in points if len(p)]) if any(len(p) for p in points) \
         else np.array([[0.0, 0.0], [1.0, 1.0]])
     low, high = points.min(axis=0), points.max(axis=0)
+    if args.ylim:
+        low[1], high[1] = sorted(args.ylim)
     margin = 0.02 * max(high - low) + 1e-9
     width, height = high - low + 2 * margin
     aspect = height / width

@@ -7,7 +7,8 @@ Usage: plot_run.py RUN_FOLDER
 Reads RUN_FOLDER/particles.pvd, summary.json and walls.csv (written by `ember run`) and writes
 bed_filling.png, bed_settled.png and bed_final.png beside them, through plot_bed.py. When the
 folder has gas.pvd, also bed_gas_<time>.png (particles and gas arrows, plot_bed.py --gas) for the
-last gas snapshot and for the one nearest the middle of the run phase; when it has probes.csv or
+last gas snapshot and for the one nearest the middle of the run phase (a bed more than 4 widths
+tall shown up to 2.5 times the height of its particles); when it has probes.csv or
 tube_profile.csv, probes.png and tube_profile.png through plot_tube.py.
 """
 
@@ -15,6 +16,8 @@ import json
 import pathlib
 import re
 import sys
+
+import numpy as np
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import plot_bed  # noqa: E402
@@ -46,12 +49,30 @@ def gas_picks(summary, gas, particles):
     return picks
 
 
+def bed_view(run, particles_file):
+    """[low, high] heights [mm] to show of a bed more than 4 widths tall: from the bottom to 2.5
+    times the bed's height (its 99th percentile particle); None (all of it) for a shorter one."""
+    walls = plot_bed.read_walls(run / "walls.csv").reshape(-1, 2) * 1e3
+    if not len(walls):
+        return None
+    low, high = walls.min(axis=0), walls.max(axis=0)
+    width, height = high - low
+    if height <= 4 * width:
+        return None
+    y = plot_bed.read_vtp(run / particles_file)["Points"][:, 1] * 1e3
+    top = low[1] + 2.5 * (float(np.percentile(y, 99)) - low[1]) if len(y) else high[1]
+    return [low[1], min(max(top, low[1] + width), high[1])]
+
+
 def draw(run, name, particles_file, title, gas_file=None):
     """One bed picture through plot_bed.py (in this process: no second matplotlib start-up)."""
     argv = [str(run / particles_file), "--walls", str(run / "walls.csv"), "-o", str(run / name),
             "--title", title]
     if gas_file:
         argv += ["--gas", str(run / gas_file)]
+        view = bed_view(run, particles_file)
+        if view:
+            argv += ["--ylim", str(view[0]), str(view[1])]
     plot_bed.main(argv)
     print(f"wrote {run / name}")
 

@@ -117,8 +117,8 @@ def profile_title(run, summary, comments):
         title += (f", run-phase t = {tube['statistics_start']:g}-{tube['statistics_end']:.4g} s "
                   f"({tube['samples']} gas steps)")
     elif tube:
-        title += (f": no samples yet (the averages start at run-phase t = "
-                  f"{tube['statistics_start']:g} s, the run reached {tube['statistics_end']:.4g} s)")
+        title += (f": no samples yet (averages from run-phase t = {tube['statistics_start']:g} s,"
+                  f" the run reached {tube['statistics_end']:.4g} s)")
     elif comments:
         title += "\n" + comments[0].split(";")[0]
     return title
