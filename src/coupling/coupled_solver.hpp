@@ -109,6 +109,9 @@ class CoupledSolver {
   [[nodiscard]] const CellLocator& locator() const { return locator_; }
   [[nodiscard]] const ExchangeSources& sources() const { return sources_; }
   [[nodiscard]] const ExchangeBalance& balance() const { return balance_; }
+  // The gas velocity per cell as the particles saw it in the last exchange (reconstructed from
+  // the face fluxes, see above) [m/s].
+  [[nodiscard]] const std::vector<Vec2>& particle_gas_velocity() const { return gas_velocity_; }
   [[nodiscard]] const PhaseSeconds& seconds() const { return seconds_; }
   [[nodiscard]] const GasPhase& gas_phase() const { return gas_; }
   [[nodiscard]] const CouplingSettings& settings() const { return settings_; }

@@ -80,10 +80,11 @@ inline dem::DemSettings dem_settings(double dt, Vec2 gravity, double cell_size, 
   return s;
 }
 
+// Glass of Table 1: e 0.9, sliding friction 0.3, rolling friction 5e-5 m.
 inline dem::ContactModel contact_law(double normal_stiffness) {
   dem::ContactParameters c;
   c.normal_stiffness = normal_stiffness;
-  c.restitution = 0.9;  // Table 1
+  c.restitution = 0.9;
   c.sliding_friction = 0.3;
   c.rolling_friction = 5e-5;
   return dem::LinearSpringDashpot(c);
