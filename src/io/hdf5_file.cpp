@@ -4,7 +4,7 @@
 #include <hdf5.h>
 
 #include <algorithm>
-#include <charconv>
+#include <cstdint>
 #include <string_view>
 #include <type_traits>
 #include <utility>
@@ -31,25 +31,8 @@ class QuietErrors {
   void* data_ = nullptr;
 };
 
-struct ErrorStack {
-  std::string message;
-  int system_error = 0;
-};
-
-// The errno in an entry of HDF5's file drivers ("file write failed: ..., errno = 28, error
-// message = 'No space left on device', ..."), 0 if there is none.
-int errno_in(const std::string& entry) {
-  constexpr std::string_view key = "errno = ";
-  const auto at = entry.find(key);
-  if (at == std::string::npos) return 0;
-  int value = 0;
-  const char* first = entry.data() + at + key.size();
-  const auto [end, ec] = std::from_chars(first, entry.data() + entry.size(), value);
-  return ec == std::errc{} && end != first ? value : 0;
-}
-
 // The outermost entry of HDF5's error stack says what failed, the innermost says why.
-ErrorStack take_error_stack() {
+std::string take_error_stack() {
   std::vector<std::string> entries;
   H5Ewalk2(
       H5E_DEFAULT, H5E_WALK_DOWNWARD,
@@ -59,27 +42,72 @@ ErrorStack take_error_stack() {
       },
       &entries);
   H5Eclear2(H5E_DEFAULT);
-  ErrorStack stack;
-  for (const std::string& e : entries) {
-    if (stack.system_error == 0) stack.system_error = errno_in(e);
-  }
-  if (entries.empty()) {
-    stack.message = "unknown error";
-  } else if (entries.size() == 1 || entries.front() == entries.back()) {
-    stack.message = entries.front();
-  } else {
-    stack.message = entries.front() + ": " + entries.back();
-  }
-  return stack;
+  if (entries.empty()) return "unknown error";
+  if (entries.size() == 1 || entries.front() == entries.back()) return entries.front();
+  return entries.front() + ": " + entries.back();
 }
 
 template <typename T>
 T check(T result, const std::string& action) {
-  if (result < 0) {
-    ErrorStack stack = take_error_stack();
-    throw Hdf5Error(action, std::move(stack.message), stack.system_error);
-  }
+  if (result < 0) throw Hdf5Error(action, take_error_stack());
   return result;
+}
+
+// Bob Jenkins' lookup3 hash (hashlittle, byte by byte), which HDF5 uses for its metadata
+// checksums (H5_checksum_lookup3 in HDF5's H5checksum.c; the file format specification,
+// "Superblock", version 2 and 3: "Superblock Checksum").
+std::uint32_t lookup3(const unsigned char* k, std::size_t length) {
+  const auto rot = [](std::uint32_t x, int n) { return (x << n) ^ (x >> (32 - n)); };
+  std::uint32_t a = 0xdeadbeef + static_cast<std::uint32_t>(length);
+  std::uint32_t b = a;
+  std::uint32_t c = a;
+  const auto word = [&](std::size_t at, std::size_t n) {  // n bytes from k[at], little-endian
+    std::uint32_t w = 0;
+    for (std::size_t i = 0; i < n; ++i) w += static_cast<std::uint32_t>(k[at + i]) << (8 * i);
+    return w;
+  };
+  while (length > 12) {
+    a += word(0, 4);
+    b += word(4, 4);
+    c += word(8, 4);
+    a -= c, a ^= rot(c, 4), c += b;
+    b -= a, b ^= rot(a, 6), a += c;
+    c -= b, c ^= rot(b, 8), b += a;
+    a -= c, a ^= rot(c, 16), c += b;
+    b -= a, b ^= rot(a, 19), a += c;
+    c -= b, c ^= rot(b, 4), b += a;
+    length -= 12;
+    k += 12;
+  }
+  if (length == 0) return c;
+  a += word(0, std::min<std::size_t>(length, 4));
+  if (length > 4) b += word(4, std::min<std::size_t>(length - 4, 4));
+  if (length > 8) c += word(8, length - 8);
+  c ^= b, c -= rot(b, 14);
+  a ^= c, a -= rot(c, 11);
+  b ^= a, b -= rot(a, 25);
+  c ^= b, c -= rot(b, 16);
+  a ^= c, a -= rot(c, 4);
+  b ^= a, b -= rot(a, 14);
+  c ^= b, c -= rot(b, 24);
+  return c;
+}
+
+// H5Fget_file_image (HDF5 1.10) clears the superblock's "open for writing" flags in the image it
+// returns but leaves the checksum computed with them set, so that HDF5 then refuses the file
+// ("incorrect metadata checksum"): recompute it. Superblock versions 2 and 3 at offset 0:
+// signature (8), version, size of offsets O, size of lengths, flags, four addresses of O bytes,
+// then the checksum of all that, little-endian.
+void fix_superblock_checksum(std::vector<char>& image) {
+  constexpr std::string_view signature = "\x89HDF\r\n\x1a\n";
+  if (image.size() < 12 || std::string_view(image.data(), 8) != signature) return;
+  const auto version = static_cast<unsigned char>(image[8]);
+  const auto offsets = static_cast<std::size_t>(static_cast<unsigned char>(image[9]));
+  const std::size_t covered = 12 + 4 * offsets;
+  if ((version != 2 && version != 3) || image.size() < covered + 4) return;
+  const std::uint32_t sum = lookup3(reinterpret_cast<const unsigned char*>(image.data()), covered);
+  for (std::size_t i = 0; i < 4; ++i)
+    image[covered + i] = static_cast<char>((sum >> (8 * i)) & 0xff);
 }
 
 // One HDF5 identifier, closed by the function that matches its kind.
@@ -200,10 +228,8 @@ Handle open_scalar_attribute(hid_t file, const std::filesystem::path& file_path,
 
 }  // namespace
 
-Hdf5Error::Hdf5Error(const std::string& action, std::string library_message, int system_error)
-    : Error(action + ": " + library_message),
-      library_message_(std::move(library_message)),
-      system_error_(system_error) {}
+Hdf5Error::Hdf5Error(const std::string& action, std::string library_message)
+    : Error(action + ": " + library_message), library_message_(std::move(library_message)) {}
 
 Hdf5File::Hdf5File(std::int64_t file_id, std::filesystem::path path)
     : id_(file_id), path_(std::move(path)) {}
@@ -234,14 +260,40 @@ void Hdf5File::close() {
   check(H5Fclose(std::exchange(id_, -1)), fmt::format("closing '{}'", path_.string()));
 }
 
-Hdf5File Hdf5File::create(const std::filesystem::path& path) {
-  const QuietErrors quiet;
+namespace {
+
+// `in_memory`: the core driver without a backing store, growing 1 MiB at a time.
+hid_t create_file(const std::filesystem::path& path, bool in_memory) {
   const std::string action = fmt::format("creating '{}'", path.string());
   Handle fcpl(check(H5Pcreate(H5P_FILE_CREATE), action), H5Pclose);
   check(H5Pset_attr_phase_change(fcpl.get(), 0, 0), action);
   Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), action), H5Pclose);
   check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST), action);
-  return {check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), action), path};
+  if (in_memory) check(H5Pset_fapl_core(fapl.get(), std::size_t{1} << 20, 0), action);
+  return check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), action);
+}
+
+}  // namespace
+
+Hdf5File Hdf5File::create(const std::filesystem::path& path) {
+  const QuietErrors quiet;
+  return {create_file(path, false), path};
+}
+
+Hdf5File Hdf5File::create_in_memory(const std::filesystem::path& name) {
+  const QuietErrors quiet;
+  return {create_file(name, true), name};
+}
+
+std::vector<char> Hdf5File::image() const {
+  const QuietErrors quiet;
+  const std::string action = fmt::format("taking the image of '{}'", path_.string());
+  check(H5Fflush(id_, H5F_SCOPE_GLOBAL), action);
+  const ssize_t size = check(H5Fget_file_image(id_, nullptr, 0), action);
+  std::vector<char> bytes(static_cast<std::size_t>(size));
+  check(H5Fget_file_image(id_, bytes.data(), bytes.size()), action);
+  fix_superblock_checksum(bytes);
+  return bytes;
 }
 
 Hdf5File Hdf5File::open(const std::filesystem::path& path, bool writable) {

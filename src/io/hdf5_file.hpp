@@ -19,16 +19,12 @@ namespace ember::io {
 // A failure inside the HDF5 library. what() is "<action>: <HDF5's words>".
 class Hdf5Error : public Error {
  public:
-  Hdf5Error(const std::string& action, std::string library_message, int system_error = 0);
+  Hdf5Error(const std::string& action, std::string library_message);
   // HDF5's own description: the outermost and the innermost entries of its error stack.
   [[nodiscard]] const std::string& library_message() const { return library_message_; }
-  // The errno of a refused read or write of the file (HDF5's "errno = N" in its stack), 0 when
-  // the failure was not the operating system's.
-  [[nodiscard]] int system_error() const { return system_error_; }
 
  private:
   std::string library_message_;
-  int system_error_ = 0;
 };
 
 class Hdf5File {
@@ -42,6 +38,12 @@ class Hdf5File {
   // A new file (replacing any there). Attributes of its groups may exceed HDF5's 64 KiB compact
   // limit (dense storage): a case text can be long.
   [[nodiscard]] static Hdf5File create(const std::filesystem::path& path);
+  // A new file in memory only (HDF5's core driver, no backing store); `name` is for messages.
+  // image() gives its bytes, for ember's own writer (write_file_atomically), which says why a
+  // write failed (HDF5's errors do not carry errno) and leaves HDF5 nothing half-written (HDF5
+  // 1.10 crashes at exit after a write failed inside H5Fclose, as on a full disk). Costs the
+  // file's size in memory, twice while image() copies it.
+  [[nodiscard]] static Hdf5File create_in_memory(const std::filesystem::path& name);
   // An existing file, read-only or read-write. Throws Hdf5Error if HDF5 cannot open it.
   [[nodiscard]] static Hdf5File open(const std::filesystem::path& path, bool writable = false);
 
@@ -53,8 +55,10 @@ class Hdf5File {
 
   [[nodiscard]] const std::filesystem::path& path() const { return path_; }
 
-  // Writes what HDF5 still holds in memory and closes the file; throws Hdf5Error if that fails
-  // (a full disk is often first seen here). The destructor closes too, but cannot report.
+  // The whole file as it would be on disk (after flushing HDF5's caches into it).
+  [[nodiscard]] std::vector<char> image() const;
+  // Writes what HDF5 still holds in memory and closes the file; throws Hdf5Error if that fails.
+  // The destructor closes too, but cannot report.
   void close();
 
   // Whether a group or dataset exists at `object_path` (false if a group on the way is missing).

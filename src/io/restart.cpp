@@ -159,10 +159,11 @@ RestartData read_checked(const Hdf5File& file) {
   return data;
 }
 
-// The file itself, at `tmp` (write_restart makes it atomic).
-void write_restart_file(const std::filesystem::path& tmp, const dem::ParticleStore<2>& particles,
-                        const RestartInfo& info, const RestartExtras& extras) {
-  Hdf5File file = Hdf5File::create(tmp);
+// The file's bytes, made in memory (Hdf5File::create_in_memory says why).
+std::vector<char> restart_image(const std::filesystem::path& path,
+                                const dem::ParticleStore<2>& particles, const RestartInfo& info,
+                                const RestartExtras& extras) {
+  Hdf5File file = Hdf5File::create_in_memory(path);
   file.set_string_attribute("/", "format", format_name);
   file.set_integer_attribute("/", "format_version", restart_format_version);
   file.set_integer_attribute("/", "dimension", dimension);
@@ -180,7 +181,9 @@ void write_restart_file(const std::filesystem::path& tmp, const dem::ParticleSto
 
   for (const auto& [name, values] : extras.real) file.write_array("/" + name, values);
   for (const auto& [name, values] : extras.integer) file.write_array("/" + name, values);
-  file.close();  // errors at the final flush are errors of the write
+  std::vector<char> image = file.image();
+  file.close();
+  return image;
 }
 
 }  // namespace
@@ -196,14 +199,11 @@ void write_restart(const std::filesystem::path& path, const dem::ParticleStore<2
     }
   }
 
-  write_path_atomically(path, [&](const std::filesystem::path& tmp) {
-    try {
-      write_restart_file(tmp, particles, info, extras);
-    } catch (const Hdf5Error& e) {
-      // A refused write (a full disk, a size limit) is said as such, naming the file written.
-      if (e.system_error() != 0) throw WriteError(path, e.system_error());
-      throw;
-    }
+  // Made whole in memory first: a refused write (a full disk) is then one of ember's own writes,
+  // which says the file and the cause, and HDF5 never holds a half-written file.
+  const std::vector<char> image = restart_image(path, particles, info, extras);
+  write_file_atomically(path, [&](std::ostream& out) {
+    out.write(image.data(), static_cast<std::streamsize>(image.size()));
   });
 }
 

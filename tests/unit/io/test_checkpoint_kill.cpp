@@ -1,14 +1,15 @@
 // Issue 5: a run killed with SIGKILL in the middle of writing a checkpoint leaves the previous
 // checkpoint intact and loadable. A forked child writes checkpoints of a sizeable state in a
 // loop, as `ember run` does (write_checkpoint, then prune_checkpoints); the parent kills it at
-// moments spread over the time one checkpoint takes, then loads every checkpoint that
+// moments spread over the time the checkpoint's file is being written (from the creation of its
+// temporary to the rename, seen through inotify), then loads every checkpoint that
 // list_checkpoints finds and checks its particles bit for bit.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/inotify.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
@@ -39,95 +40,113 @@ RestartInfo info_of_step(std::int64_t step) {
   return {static_cast<double>(step) * 1e-3, step, "kill", "name: kill\n"};
 }
 
-// Writes checkpoints of steps 1, 2, 3, ... (keeping 2) until killed. It writes -step to
-// `report` when it starts writing a checkpoint and step once that checkpoint is whole.
-[[noreturn]] void write_checkpoints_forever(const fs::path& folder, int report) {
+// Writes checkpoints of steps 1, 2, 3, ... (keeping 2) until killed.
+[[noreturn]] void write_checkpoints_forever(const fs::path& folder) {
   for (std::int64_t step = 1;; ++step) {
-    const dem::ParticleStore<2> p = particles_of_step(step);
-    const std::int64_t starting = -step;
-    [[maybe_unused]] ssize_t n = ::write(report, &starting, sizeof starting);
-    write_checkpoint(checkpoint_path(folder, step), p, info_of_step(step), {},
+    write_checkpoint(checkpoint_path(folder, step), particles_of_step(step), info_of_step(step), {},
                      {.run_step = step, .snapshot_count = step});
     prune_checkpoints(folder, 2);
-    n = ::write(report, &step, sizeof step);
   }
 }
 
-struct Killed {
-  std::int64_t last_reported = 0;  // the newest step the child said was whole
-  bool temporary_left = false;     // the kill came while a checkpoint was being written
+bool is_temporary(const std::string& name) { return name.starts_with(".checkpoint_"); }
+
+// The folder's temporaries appearing (IN_CREATE) and renamed away (IN_MOVED_FROM).
+class TemporaryWatch {
+ public:
+  explicit TemporaryWatch(const fs::path& folder) : fd_(::inotify_init1(IN_CLOEXEC)) {
+    if (fd_ < 0 || ::inotify_add_watch(fd_, folder.c_str(), IN_CREATE | IN_MOVED_FROM) < 0) {
+      throw std::runtime_error("inotify failed");
+    }
+  }
+  ~TemporaryWatch() { ::close(fd_); }
+  TemporaryWatch(const TemporaryWatch&) = delete;
+  TemporaryWatch& operator=(const TemporaryWatch&) = delete;
+
+  // Blocks until a temporary is created (true) or renamed (false).
+  bool next() {
+    for (;;) {
+      if (pending_.empty()) {
+        alignas(inotify_event) char buffer[8192];
+        const ssize_t n = ::read(fd_, buffer, sizeof buffer);
+        if (n <= 0) throw std::runtime_error("inotify read failed");
+        for (ssize_t at = 0; at < n;) {
+          const auto* e = reinterpret_cast<const inotify_event*>(buffer + at);
+          if (e->len > 0 && is_temporary(e->name)) pending_.push_back((e->mask & IN_CREATE) != 0);
+          at += static_cast<ssize_t>(sizeof(inotify_event) + e->len);
+        }
+      }
+      if (!pending_.empty()) {
+        const bool created = pending_.front();
+        pending_.erase(pending_.begin());
+        return created;
+      }
+    }
+  }
+
+ private:
+  int fd_;
+  std::vector<bool> pending_;
 };
 
-// Starts the child, waits until `wait_for` checkpoints are whole and the next one has begun,
-// waits `delay` more and kills it.
-Killed kill_while_writing(const fs::path& folder, int wait_for, std::chrono::microseconds delay) {
-  int pipe_fds[2];
-  if (::pipe(pipe_fds) != 0) throw std::runtime_error("pipe failed");
+struct Killed {
+  bool temporary_left = false;  // the kill came while a checkpoint's file was being written
+  std::chrono::microseconds file_time{};  // creation to rename of the last whole temporary
+};
+
+// Starts the child, lets `whole` checkpoints be written, and kills it `fraction` of the way
+// through writing the file of the next one (by the time the previous file took).
+Killed kill_while_writing(const fs::path& folder, int whole, double fraction) {
+  TemporaryWatch watch(folder);
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error("fork failed");
-  if (pid == 0) {
-    ::close(pipe_fds[0]);
-    write_checkpoints_forever(folder, pipe_fds[1]);
-  }
-  ::close(pipe_fds[1]);
+  if (pid == 0) write_checkpoints_forever(folder);
   Killed k;
-  // Until the child starts writing checkpoint number wait_for + 1.
-  for (std::int64_t report = 0; report != -(wait_for + 1);) {
-    if (::read(pipe_fds[0], &report, sizeof report) != static_cast<ssize_t>(sizeof report)) break;
-    if (report > 0) k.last_reported = report;
+  Clock::time_point created;
+  for (int renamed = 0; renamed < whole;) {
+    if (watch.next()) {
+      created = Clock::now();
+    } else {
+      k.file_time = std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - created);
+      ++renamed;
+    }
   }
-  std::this_thread::sleep_for(delay);
+  while (!watch.next()) {
+  }
+  std::this_thread::sleep_for(k.file_time * fraction);
   ::kill(pid, SIGKILL);
   int status = 0;
   ::waitpid(pid, &status, 0);
-  // Reports sent between the last read and the kill.
-  for (std::int64_t step = 0; ::read(pipe_fds[0], &step, sizeof step) == sizeof step;) {
-    if (step > 0) k.last_reported = step;
-  }
-  ::close(pipe_fds[0]);
   EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
   for (const auto& entry : fs::directory_iterator(folder)) {
-    if (entry.path().filename().string().starts_with(".checkpoint_")) k.temporary_left = true;
+    if (is_temporary(entry.path().filename().string())) k.temporary_left = true;
   }
   return k;
 }
 
 TEST(CheckpointKill, SigkillWhileWritingLeavesThePreviousCheckpointLoadable) {
   const fs::path folder = test::fresh_folder();
-  // How long one checkpoint takes here, to spread the kills over it: the shortest of three
-  // (the first pays for starting HDF5 and for cold pages).
-  const dem::ParticleStore<2> timing_particles = particles_of_step(0);
-  auto write_time = std::chrono::microseconds::max();
-  for (int i = 0; i < 3; ++i) {
-    const auto start = Clock::now();
-    write_checkpoint(folder / "timing.h5", timing_particles, info_of_step(0), {}, {});
-    write_time = std::min(
-        write_time, std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - start));
-  }
-  fs::remove(folder / "timing.h5");
-
-  // At least 12 kills, and on until 8 of them came while a checkpoint was being written (a
-  // busy machine can make the writes slower or faster than timed), 40 at most.
+  // At least 12 kills, and on until 8 of them came while a checkpoint's file was being written
+  // (a busy machine makes one write slower or faster than the one before), 40 at most.
   int kills_mid_write = 0;
   constexpr int kills = 12;
   int j = 0;
+  std::chrono::microseconds file_time{};
   for (; j < 40 && (j < kills || kills_mid_write < 8); ++j) {
-    // Moments 0, 1/12, ..., 11/12 of one write after it began; a fresh folder each time, with
-    // one to three checkpoints whole before the kill.
-    const auto delay = write_time * (j % kills) / kills;
+    // Moments 0, 1/12, ..., 11/12 of the file's writing; a fresh folder each time, with one to
+    // three checkpoints whole before the kill.
     fs::remove_all(folder);
     fs::create_directories(folder);
-    const Killed k = kill_while_writing(folder, 1 + j % 3, delay);
+    const Killed k = kill_while_writing(folder, 1 + j % 3, static_cast<double>(j % kills) / kills);
+    file_time = k.file_time;
     if (k.temporary_left) ++kills_mid_write;
-    ASSERT_GE(k.last_reported, 1);
 
     const std::vector<fs::path> found = list_checkpoints(folder);
     ASSERT_FALSE(found.empty()) << "kill " << j;
-    // The newest whole checkpoint is the last one reported, or the next if it was renamed into
-    // place but the kill came before its report.
-    const std::int64_t newest = checkpoint_step(found.back());
-    EXPECT_TRUE(newest == k.last_reported || newest == k.last_reported + 1)
-        << "kill " << j << ": newest " << newest << ", last reported " << k.last_reported;
+    // The whole checkpoints: at least the `whole` ones seen renamed, pruned to the newest two
+    // (the kill may also have come after the next rename).
+    EXPECT_GE(checkpoint_step(found.back()), 1 + j % 3) << "kill " << j;
+    EXPECT_LE(found.size(), 3u) << "kill " << j;
     for (const fs::path& file : found) {
       const std::int64_t step = checkpoint_step(file);
       const CheckpointData d = read_checkpoint(file);  // throws if not whole
@@ -140,14 +159,14 @@ TEST(CheckpointKill, SigkillWhileWritingLeavesThePreviousCheckpointLoadable) {
     // The killed child's temporary is never a checkpoint, and the next prune removes it.
     prune_checkpoints(folder, 3);
     for (const auto& entry : fs::directory_iterator(folder)) {
-      EXPECT_EQ(checkpoint_step(entry.path()) >= 0, true) << entry.path() << " left after prune";
+      EXPECT_GE(checkpoint_step(entry.path()), 0) << entry.path() << " left after prune";
     }
   }
-  // The test means something only if kills landed inside writes; seen: 7 to 10 of the first 12
-  // on a 2-core machine.
-  EXPECT_GE(kills_mid_write, 8) << "write time " << write_time.count() << " us";
-  std::cout << kills_mid_write << " of " << j << " kills came while a checkpoint was being "
-            << "written (one write: " << write_time.count() << " us)\n";
+  // The test means something only if kills landed inside writes; seen: 8 to 10 of the first 12
+  // on a 2-core machine (the misses came just after the rename).
+  EXPECT_GE(kills_mid_write, 8) << "one file write: " << file_time.count() << " us";
+  std::cout << kills_mid_write << " of " << j << " kills came while a checkpoint's file was being "
+            << "written (one file write: " << file_time.count() << " us)\n";
 }
 
 }  // namespace

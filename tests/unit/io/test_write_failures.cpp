@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <iostream>
@@ -66,7 +67,9 @@ ChildResult run_with_file_size_limit(rlim_t limit, const std::function<void()>& 
     }
     [[maybe_unused]] const ssize_t n = ::write(pipe_fds[1], message.data(), message.size());
     ::close(pipe_fds[1]);
-    ::_exit(code);  // no atexit handlers, no gtest teardown in the child
+    // exit, not _exit: HDF5's clean-up at exit runs too (and must not crash); gtest's teardown
+    // is not an exit handler.
+    std::exit(code);
   }
   ::close(pipe_fds[1]);
   ChildResult result;
@@ -118,10 +121,12 @@ TEST(WriteFailures, StreamWriterPastTheFileSizeLimit) {
   }
 }
 
-// The HDF5 checkpoint writer under limits spread over the whole size of the new file, so that
-// the refusal comes at a dataset write for some and at the final flush (H5Fclose) for others:
-// each fails with WriteError naming the checkpoint and EFBIG, and the earlier checkpoint stays
-// whole and loadable.
+// The HDF5 checkpoint writer under limits spread over the whole size of the new file (it is
+// made in memory and written by write_file_atomically: the refusal may come at any block): each
+// fails with WriteError naming the checkpoint and EFBIG, and the earlier checkpoint stays whole
+// and loadable. A child that exits normally afterwards (exit, not _exit) shows that nothing is
+// left broken for HDF5's own clean-up at exit (HDF5 1.10 crashed there after a failed
+// H5Fclose on a full disk, when it wrote the file itself).
 TEST(WriteFailures, CheckpointWriterPastTheFileSizeLimit) {
   const fs::path folder = test::fresh_folder();
   const fs::path earlier = checkpoint_path(folder, 100);
