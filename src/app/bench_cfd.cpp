@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -52,7 +53,7 @@ struct Gas {
   }
 };
 
-Gas make_gas(const mesh::Mesh& m, const BenchCfdOptions& o) {
+Gas make_gas(const mesh::Mesh& m, const BenchCfdOptions& o, bool report_residuals = false) {
   const cfd::FluidProperties fluid{kDensity, kViscosity};
   cfd::FlowSettings flow;
   flow.convection = "linear_upwind";
@@ -63,6 +64,7 @@ Gas make_gas(const mesh::Mesh& m, const BenchCfdOptions& o) {
   flow.non_orthogonal_correctors = o.non_orthogonal_correctors;
   flow.momentum_solver = {o.momentum_solver, o.momentum_tolerance, 1000};
   flow.pressure_solver = {o.pressure_solver, o.pressure_tolerance, 4000};
+  flow.report_final_residuals = report_residuals;
   const Vec3 inlet{{0.0, o.inlet_speed, 0.0}};
   Gas gas;
   gas.flow = std::make_unique<cfd::FlowSolver>(
@@ -75,6 +77,7 @@ Gas make_gas(const mesh::Mesh& m, const BenchCfdOptions& o) {
   cfd::TurbulenceSettings turbulence;
   turbulence.relaxation = 1.0;
   turbulence.solver = {o.scalar_solver, o.scalar_tolerance, 1000};
+  turbulence.report_final_residuals = report_residuals;
   gas.turbulence =
       cfd::make_turbulence_model("k_epsilon", m, fluid,
                                  {{"inlet", "inlet", o.inlet_speed, kIntensity, kLengthScale},
@@ -88,6 +91,7 @@ Gas make_gas(const mesh::Mesh& m, const BenchCfdOptions& o) {
   energy.convection = "linear_upwind";
   energy.solver = {o.scalar_solver, o.scalar_tolerance, 1000};
   energy.relaxation = 1.0;
+  energy.report_final_residual = report_residuals;
   gas.energy = std::make_unique<cfd::EnergySolver>(
       m, fluid, cfd::ThermalProperties{kSpecificHeat, kConductivity, 0.85},
       std::vector<cfd::ThermalBoundarySpec>{{"inlet", "inlet", kInletTemperature},
@@ -168,6 +172,25 @@ int bench_cfd(const BenchCfdOptions& o) {
         "continuity={:.3e}\n",
         t, ms, 1e6 * ms / nc, nc, continuity);
   }
+  // The residuals the solves leave, normalised as OpenFOAM normalises its "Final residual"
+  // (sum |b - A x| / (sum |A x - A xbar| + |b - A xbar|)), from an untimed run of the same
+  // steps with the reports on: the figures to hold against pimpleFoam's tolerances.
+  Gas check = make_gas(m, o, true);
+  std::vector<double> worst(6, 0.0);  // U, p, k, epsilon, T, continuity
+  for (int s = 0; s < o.warmup + o.steps; ++s) {
+    check.step(o.time_step, o.outer);
+    if (s < o.warmup) continue;
+    const cfd::FlowIterationReport& r = check.flow->last_report();
+    const std::vector<double> ke = check.turbulence->final_residuals();
+    const std::array<double, 6> now{
+        r.momentum_final_residual,      r.pressure_final_residual, ke[0], ke[1],
+        check.energy->final_residual(), r.continuity_error};
+    for (std::size_t i = 0; i < worst.size(); ++i) worst[i] = std::max(worst[i], now[i]);
+  }
+  std::cout << fmt::format(
+      "largest final residuals over {} steps (OpenFOAM's normalisation): U {:.1e}, p {:.1e}, "
+      "k {:.1e}, epsilon {:.1e}, T {:.1e}; continuity error {:.1e}\n",
+      o.steps, worst[0], worst[1], worst[2], worst[3], worst[4], worst[5]);
   return 0;
 }
 

@@ -55,31 +55,8 @@ FaceParts& face_parts(const mesh::Mesh& m) {
 }
 
 void gather(const mesh::Mesh& m, const FaceParts& parts, LinearSystem& sys) {
-  const int nc = m.n_cells();
-  const int* offsets = m.cell_face_offsets.data();
-  const int* faces = m.cell_faces.data();
-  const int* owner = m.owner.data();
-  const double* d_o = parts.diag_owner.data();
-  const double* d_n = parts.diag_neighbour.data();
-  const double* src = parts.source.data();
-  double* diag = sys.diag.data();
-  double* source = sys.source.data();
-#pragma omp parallel for schedule(static)
-  for (int c = 0; c < nc; ++c) {
-    double a = 0.0, b = 0.0;
-    for (int k = offsets[c]; k < offsets[c + 1]; ++k) {
-      const int f = faces[k];
-      if (owner[f] == c) {
-        a += d_o[f];
-        b += src[f];
-      } else {
-        a += d_n[f];
-        b -= src[f];
-      }
-    }
-    diag[c] += a;
-    source[c] += b;
-  }
+  detail::gather_sides(m, parts.diag_owner, parts.diag_neighbour, sys.diag);
+  detail::gather_antisymmetric(m, parts.source, sys.source);
 }
 
 }  // namespace

@@ -62,6 +62,9 @@ class EnergySolver {
   // iterate() (conduction only; convection through inlets and outlets is not in it).
   [[nodiscard]] std::vector<double> wall_heat_flux() const;
   [[nodiscard]] std::vector<double> boundary_temperature() const { return t_.boundary_values(); }
+  // With ScalarTransportSettings::report_final_residual: the normalised residual after the last
+  // solve.
+  [[nodiscard]] double final_residual() const { return t_.last_final_residual(); }
 
  private:
   const mesh::Mesh* mesh_;

@@ -2,7 +2,9 @@
 // face loops of the assembly, which would scatter into the owner and the neighbour of each face
 // (a write race on threads), become gathers that each thread does for its own cells. The sum
 // runs over a cell's faces in the mesh's cell-to-face order, whatever the thread count: results
-// do not depend on the number of threads.
+// do not depend on the number of threads. The loops select by indexing, not by branches:
+// whether a cell owns a face is a coin toss the branch predictor cannot learn (with branches
+// these loops ran at a third of the speed).
 #pragma once
 
 #include <span>
@@ -11,27 +13,74 @@
 
 namespace ember::cfd::detail {
 
-// out[c] += sum over the faces f of c of (c == owner[f] ? owner_part(f) : neighbour_part(f));
-// boundary faces have only an owner. T is double or Vec3.
-template <class T, class OwnerPart, class NeighbourPart>
-void gather_faces(const mesh::Mesh& m, std::span<T> out, OwnerPart owner_part,
-                  NeighbourPart neighbour_part) {
+// out[c] += sum over the faces f of c of (+q[f] where c owns f, -q[f] where it is the
+// neighbour): the net outflow of a face flux q (boundary faces have only an owner).
+inline void gather_antisymmetric(const mesh::Mesh& m, std::span<const double> q,
+                                 std::span<double> out) {
   const int nc = m.n_cells();
   const int* offsets = m.cell_face_offsets.data();
   const int* faces = m.cell_faces.data();
   const int* owner = m.owner.data();
+  const double* qf = q.data();
+  double* o = out.data();
 #pragma omp parallel for schedule(static)
   for (int c = 0; c < nc; ++c) {
-    T sum{};
+    double sum = 0.0;
     for (int k = offsets[c]; k < offsets[c + 1]; ++k) {
       const int f = faces[k];
-      if (owner[f] == c) {
-        sum += owner_part(f);
-      } else {
-        sum += neighbour_part(f);
-      }
+      const double sign[2] = {qf[f], -qf[f]};
+      sum += sign[owner[f] != c];
     }
-    out[c] += sum;
+    o[c] += sum;
+  }
+}
+
+// out[c] += sum over the faces f of c of owner_part[f] where c owns f and neighbour_part[f]
+// where it is the neighbour. Both arrays are read at every face index of the cell, so both must
+// hold n_faces() values (the neighbour part of a boundary face is never used).
+inline void gather_sides(const mesh::Mesh& m, std::span<const double> owner_part,
+                         std::span<const double> neighbour_part, std::span<double> out) {
+  const int nc = m.n_cells();
+  const int* offsets = m.cell_face_offsets.data();
+  const int* faces = m.cell_faces.data();
+  const int* owner = m.owner.data();
+  const double* op = owner_part.data();
+  const double* np = neighbour_part.data();
+  double* o = out.data();
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < nc; ++c) {
+    double sum = 0.0;
+    for (int k = offsets[c]; k < offsets[c + 1]; ++k) {
+      const int f = faces[k];
+      const double part[2] = {op[f], np[f]};
+      sum += part[owner[f] != c];
+    }
+    o[c] += sum;
+  }
+}
+
+// As gather_sides over the internal faces only (arrays of n_internal_faces() values, e.g. the
+// upper and lower coefficients of a LinearSystem).
+inline void gather_internal_sides(const mesh::Mesh& m, std::span<const double> owner_part,
+                                  std::span<const double> neighbour_part, std::span<double> out) {
+  const int nc = m.n_cells();
+  const int ni = m.n_internal_faces();
+  const int* offsets = m.cell_face_offsets.data();
+  const int* faces = m.cell_faces.data();
+  const int* owner = m.owner.data();
+  const double* op = owner_part.data();
+  const double* np = neighbour_part.data();
+  double* o = out.data();
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < nc; ++c) {
+    double sum = 0.0;
+    for (int k = offsets[c]; k < offsets[c + 1]; ++k) {
+      const int f = faces[k];
+      if (f >= ni) continue;
+      const double part[2] = {op[f], np[f]};
+      sum += part[owner[f] != c];
+    }
+    o[c] += sum;
   }
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "cfd/face_gather.hpp"
 #include "core/error.hpp"
 
 namespace ember::cfd {
@@ -33,7 +34,11 @@ void LinearSystem::multiply_off_diagonal(const mesh::Mesh& m, std::span<const do
     for (int k = offsets[c]; k < offsets[c + 1]; ++k) {
       const int f = faces[k];
       if (f >= ni) continue;
-      sum += owner[f] == c ? up[f] * x[neighbour[f]] : low[f] * x[owner[f]];
+      // Chosen by index, not by branch (see face_gather.hpp).
+      const int side = owner[f] != c;
+      const double coefficient[2] = {up[f], low[f]};
+      const int other[2] = {neighbour[f], owner[f]};
+      sum += coefficient[side] * x[other[side]];
     }
     y[c] = sum;
   }
@@ -49,13 +54,13 @@ void LinearSystem::multiply(const mesh::Mesh& m, std::span<const double> x,
 
 double LinearSystem::normalised_residual(const mesh::Mesh& m, std::span<const double> x) const {
   const int n = m.n_cells();
-  // A xbar for the uniform field xbar is xbar times the row sums: one product, not two.
-  thread_local std::vector<double> ax, row_sum, ones;
+  // A xbar for the uniform field xbar is xbar times the row sums (diagonal plus off-diagonal
+  // coefficients of the row).
+  thread_local std::vector<double> ax, row_sum;
   ax.resize(n);
-  row_sum.resize(n);
-  ones.assign(n, 1.0);
+  row_sum.assign(diag.begin(), diag.end());
   multiply(m, x, ax);
-  multiply(m, ones, row_sum);
+  detail::gather_internal_sides(m, upper, lower, row_sum);
   const double xbar = std::accumulate(x.begin(), x.end(), 0.0) / n;
   double residual = 0.0;
   double norm = 0.0;

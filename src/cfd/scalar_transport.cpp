@@ -66,6 +66,7 @@ void ScalarTransport::update_boundary() {
     boundaries_[p]->coefficients(*mesh_, mesh_->patches[p], phi_, bc_);
   }
   gradient_op_->compute(phi_, bc_.face_values(*mesh_, phi_), grad_);
+  phi_at_update_ = phi_;
 }
 
 std::vector<double> ScalarTransport::boundary_values() const {
@@ -81,7 +82,9 @@ std::vector<double> ScalarTransport::boundary_diffusive_flux(std::span<const dou
 
 double ScalarTransport::iterate(const ScalarEquationTerms& t) {
   const mesh::Mesh& m = *mesh_;
-  update_boundary();
+  // The boundary values and gradient are those of the end of the last pass unless phi changed
+  // since (the caller bounded it, or set a new field): then they are made again.
+  if (phi_ != phi_at_update_) update_boundary();
   system_.clear();
   if (!t.diffusivity.empty()) add_diffusion(m, t.diffusivity, bc_, grad_, system_);
   if (!t.mass_flux.empty()) add_convection(m, t.mass_flux, bc_, *scheme_, phi_, grad_, system_);
@@ -96,6 +99,7 @@ double ScalarTransport::iterate(const ScalarEquationTerms& t) {
   const Vector b = Eigen::Map<const Vector>(system_.source.data(), m.n_cells());
   solver_->solve(matrix_, b, x, settings_.name);
   Eigen::Map<Vector>(phi_.data(), m.n_cells()) = x;
+  if (settings_.report_final_residual) final_residual_ = system_.normalised_residual(m, phi_);
   update_boundary();
   return residual;
 }

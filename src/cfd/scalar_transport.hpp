@@ -24,6 +24,7 @@ struct ScalarTransportSettings {
   LinearSolverSettings solver{"bicgstab_ilu", 1e-10, 1000};
   double relaxation = 1.0;
   const char* name = "scalar transport";  // of the equation, for messages (a literal)
+  bool report_final_residual = false;     // fill last_final_residual() (a matrix product)
 };
 
 // Inputs of one assembly; empty spans mean "absent" (no convection, no source, steady).
@@ -53,6 +54,9 @@ class ScalarTransport {
   // phi_old <- phi: the start of an implicit Euler step driven by iterate() (for equations
   // whose outer iterations are interleaved with another solver's, e.g. k-epsilon with SIMPLEC).
   void store_old() { phi_old_ = phi_; }
+  // With ScalarTransportSettings::report_final_residual: the normalised residual after the last
+  // solve (as iterate()'s return value is before it).
+  [[nodiscard]] double last_final_residual() const { return final_residual_; }
 
   // One assemble-and-solve pass; returns the normalised residual before the solve.
   double iterate(const ScalarEquationTerms& terms);
@@ -77,6 +81,8 @@ class ScalarTransport {
   BoundaryCoefficients bc_;
   CellScalarField phi_, phi_old_;
   CellVectorField grad_;
+  double final_residual_ = 0.0;
+  CellScalarField phi_at_update_;  // phi when the boundary values and gradient were last made
 };
 
 // One condition per patch, in patch order; InputError for a missing or unknown patch.

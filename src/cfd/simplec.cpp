@@ -187,7 +187,9 @@ void FlowSolver::initialise_flux() {
         fluid_.density * alpha_f[f] * dot(interpolate_vector(m, u_, f), m.face_area_vectors[f]);
   }
   for (int f = m.n_internal_faces(); f < m.n_faces(); ++f) {
-    flux_[f] = fluid_.density * alpha_f[f] * dot(boundary_velocity(f), m.face_area_vectors[f]);
+    // A given velocity is superficial: the gas comes in from outside the bed (alpha = 1).
+    const double a = boundaries_[m.patch_of_face(f)]->fixes_pressure() ? alpha_f[f] : 1.0;
+    flux_[f] = fluid_.density * a * dot(boundary_velocity(f), m.face_area_vectors[f]);
   }
   flux_old_ = flux_;
   alpha_old_ = alpha_;
@@ -266,8 +268,7 @@ FlowIterationReport FlowSolver::iterate(double time_step) {
       }
       term[f] = t * gamma[f];
     }
-    detail::gather_faces<double>(
-        m, system.source, [&](int f) { return term[f]; }, [&](int f) { return -term[f]; });
+    detail::gather_antisymmetric(m, term, system.source);
     relax(lambda, uk[k], system);
     diag[k] = system.diag;
     h[k] = system.source;  // without the pressure gradient
@@ -281,6 +282,10 @@ FlowIterationReport FlowSolver::iterate(double time_step) {
     report.momentum_iterations +=
         momentum_solver_->solve(matrix_, work.b, work.x, "momentum").iterations;
     Eigen::Map<Vector>(uk[k].data(), nc) = work.x;
+    if (settings_.report_final_residuals) {
+      report.momentum_final_residual =
+          std::max(report.momentum_final_residual, system.normalised_residual(m, uk[k]));
+    }
     // H(u*) = b - sum_N a_N u*_N.
     system.multiply_off_diagonal(m, uk[k], off);
 #pragma omp parallel for schedule(static)
@@ -298,13 +303,7 @@ FlowIterationReport FlowSolver::iterate(double time_step) {
   std::vector<double>& r_au = work.r_au;
   std::vector<double>& r_atu = work.r_atu;
   std::ranges::fill(sum_off, 0.0);
-  {
-    const double* upper = work.upper.data();
-    const double* lower = work.lower.data();
-    detail::gather_faces<double>(
-        m, sum_off, [&](int f) { return f < ni ? upper[f] : 0.0; },
-        [&](int f) { return lower[f]; });
-  }
+  detail::gather_internal_sides(m, work.upper, work.lower, sum_off);
   CellVectorField& hbya = work.hbya;
 #pragma omp parallel for schedule(static)
   for (int c = 0; c < nc; ++c) {
@@ -361,7 +360,8 @@ FlowIterationReport FlowSolver::iterate(double time_step) {
     for (int f = patch.start; f < patch.end(); ++f) {
       const Vec3& s = m.face_area_vectors[f];
       const Vec3 v = fixed_p ? hbya[m.owner[f]] : boundary_velocity(f);
-      phi_hbya[f] = rho * alpha_f[f] * dot(v, s);
+      // A given velocity is superficial (alpha = 1 outside the bed), as in initialise_flux().
+      phi_hbya[f] = rho * (fixed_p ? alpha_f[f] : 1.0) * dot(v, s);
     }
   }
 
@@ -372,8 +372,7 @@ FlowIterationReport FlowSolver::iterate(double time_step) {
   for (int f = 0; f < nf; ++f) gamma_p[f] *= rho * alpha_f[f];
   std::vector<double>& divergence = work.divergence;
   std::ranges::fill(divergence, 0.0);
-  detail::gather_faces<double>(
-      m, divergence, [&](int f) { return phi_hbya[f]; }, [&](int f) { return -phi_hbya[f]; });
+  detail::gather_antisymmetric(m, phi_hbya, divergence);
   if (transient) {
 #pragma omp parallel for schedule(static)
     for (int c = 0; c < nc; ++c) {
@@ -406,6 +405,10 @@ FlowIterationReport FlowSolver::iterate(double time_step) {
     report.pressure_iterations +=
         pressure_solver_->solve(matrix_, work.b, work.x, "pressure").iterations;
     Eigen::Map<Vector>(p_.data(), nc) = work.x;
+    if (settings_.report_final_residuals) {
+      report.pressure_final_residual =
+          std::max(report.pressure_final_residual, system.normalised_residual(m, p_));
+    }
   }
   // Mass fluxes from the pressure matrix's own face coefficients (with the gradient used in the
   // last assembly), so that the cell balances are the pressure equation's residual.
@@ -439,8 +442,7 @@ double FlowSolver::continuity_error() const {
   // then the sums in a fixed order.
   std::vector<double>& balance = balance_;
   std::ranges::fill(balance, 0.0);
-  detail::gather_faces<double>(
-      m, balance, [&](int f) { return flux_[f]; }, [&](int f) { return -flux_[f]; });
+  detail::gather_antisymmetric(m, flux_, balance);
   double total = 0.0;
   for (int f = 0; f < m.n_faces(); ++f) total += std::abs(flux_[f]);
   if (time_step_ > 0.0) {

@@ -61,6 +61,9 @@ struct FlowSettings {
   int non_orthogonal_correctors = 1;
   LinearSolverSettings momentum_solver{"bicgstab_ilu", 1e-8, 1000};
   LinearSolverSettings pressure_solver{"cg_ic", 1e-10, 4000};
+  // Fill the *_final_residual figures of the report (a matrix product per solve; off by
+  // default, for benchmarks that compare solver tolerances with other codes).
+  bool report_final_residuals = false;
 };
 
 struct FlowIterationReport {
@@ -69,6 +72,10 @@ struct FlowIterationReport {
   double continuity_error = 0.0;   // after the iteration, see continuity_error()
   int momentum_iterations = 0;
   int pressure_iterations = 0;
+  // With FlowSettings::report_final_residuals: the normalised residuals (as momentum_residual)
+  // after the solves, the largest over the components and the pressure solves.
+  double momentum_final_residual = 0.0;
+  double pressure_final_residual = 0.0;
 };
 
 class FlowSolver {

@@ -179,9 +179,10 @@ class KEpsilon final : public TurbulenceModel {
         fluid_(fluid),
         settings_(settings),
         k_(m, scalar_specs(specs, settings.constants, false),
-           {"upwind", settings.solver, settings.relaxation, "k"}),
+           {"upwind", settings.solver, settings.relaxation, "k", settings.report_final_residuals}),
         eps_(m, scalar_specs(specs, settings.constants, true),
-             {"upwind", settings.solver, settings.relaxation, "epsilon"}),
+             {"upwind", settings.solver, settings.relaxation, "epsilon",
+              settings.report_final_residuals}),
         mu_t_(m.n_cells(), 0.0),
         walls_(wall_faces(m, specs)) {
     check_types(m, specs);
@@ -329,6 +330,9 @@ class KEpsilon final : public TurbulenceModel {
 
   std::vector<double> wall_shear_stress(const FlowSolver& flow) const override {
     return shear_stress_at(flow, walls_);
+  }
+  std::vector<double> final_residuals() const override {
+    return {k_.last_final_residual(), eps_.last_final_residual()};
   }
 
  private:

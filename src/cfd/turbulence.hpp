@@ -100,6 +100,7 @@ struct TurbulenceSettings {
   LinearSolverSettings solver{"bicgstab_diagonal", 1e-8, 1000};
   double k_min = 1e-10;  // bounds: k, eps >= these
   double epsilon_min = 1e-12;
+  bool report_final_residuals = false;  // fill final_residuals() (a matrix product per solve)
 };
 
 class TurbulenceModel {
@@ -125,6 +126,9 @@ class TurbulenceModel {
                                         std::span<double> gamma) const = 0;
   // Wall shear stress magnitude on every boundary face (0 off the walls) [Pa].
   [[nodiscard]] virtual std::vector<double> wall_shear_stress(const FlowSolver& flow) const = 0;
+  // With TurbulenceSettings::report_final_residuals: the normalised residual after the last
+  // solve of each of the model's equations (k, epsilon); empty for the laminar model.
+  [[nodiscard]] virtual std::vector<double> final_residuals() const { return {}; }
 };
 
 [[nodiscard]] std::unique_ptr<TurbulenceModel> make_turbulence_model(
