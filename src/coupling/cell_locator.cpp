@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "core/error.hpp"
 
@@ -64,6 +65,20 @@ bool CellLocator::inside(int cell, const Vec2& p) const {
     if (side < 0) return false;
   }
   return true;
+}
+
+double CellLocator::distance_to_edges(int cell, const Vec2& p) const {
+  const auto nodes = mesh_.nodes_of_cell(cell);
+  const std::size_t n = nodes.size();
+  double nearest = std::numeric_limits<double>::max();
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec3& a = mesh_.points[static_cast<std::size_t>(nodes[k])];
+    const Vec3& b = mesh_.points[static_cast<std::size_t>(nodes[(k + 1) % n])];
+    const double ex = b[0] - a[0], ey = b[1] - a[1];
+    const double side = ex * (p[1] - a[1]) - ey * (p[0] - a[0]);
+    nearest = std::min(nearest, side / std::hypot(ex, ey));
+  }
+  return nearest;
 }
 
 int CellLocator::locate(const Vec2& p) const {

@@ -20,6 +20,12 @@ class CellLocator {
   // to the one listed first (deterministic).
   [[nodiscard]] int locate(const Vec2& p) const;
 
+  // Whether cell `cell` holds p (the exact test of locate()).
+  [[nodiscard]] bool contains(int cell, const Vec2& p) const { return inside(cell, p); }
+  // The distance from p to the nearest edge line of convex cell `cell`: positive inside, so a
+  // circle of radius r about p lies in the cell when it is at least r.
+  [[nodiscard]] double distance_to_edges(int cell, const Vec2& p) const;
+
   // Average number of CFD cells listed per grid cell (a measure of the search cost).
   [[nodiscard]] double mean_candidates() const;
 

@@ -38,8 +38,15 @@ void VoidFraction::compute(const dem::ParticleStore2& p) {
     }
     const double r = p.radius[i];
     const double volume = 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    // A particle wholly inside its cell (the common case in cells larger than a particle) puts
+    // every sample point there: no need to locate them.
+    if (locator_.distance_to_edges(home, centre) >= r) {
+      solids_volume_[static_cast<std::size_t>(home)] += volume;
+      continue;
+    }
     for (const Vec2& s : samples_) {
-      int cell = locator_.locate(centre + r * s);
+      const Vec2 at = centre + r * s;
+      int cell = locator_.contains(home, at) ? home : locator_.locate(at);
       if (cell < 0) cell = home;
       solids_volume_[static_cast<std::size_t>(cell)] += weight * volume;
     }
