@@ -192,28 +192,36 @@ struct BedColumn {
   }
 };
 
-// A fixed (held) bed at U = 0.3 m/s, half of u_mf: its pressure drop against Ergun's equation
-// (Ergun 1952) at the bed's own voidage (0.41, the paper's), to 10%. The solver's drag is Di
-// Felice's, which at this voidage gives 0.93 of Ergun for a uniform bed (printed).
+// A fixed (held) bed at U = 0.3 and 0.5 m/s (half and 0.8 of u_mf): its pressure drop against
+// Ergun's equation (Ergun 1952) at the bed's own voidage (0.414, about the paper's 0.41), to 10%,
+// and against the same bed under Di Felice's law (Eqs. 24-28, the solver's drag) if its voidage
+// were uniform, n F_d(U / e) L, to 2%. Di Felice is not Ergun: at this voidage the law itself
+// gives 0.906 of Ergun at 0.3 m/s and 0.924 at 0.5 m/s, so at 0.3 m/s the solver's figure sits
+// at 0.90 of Ergun, on the edge of 10%, by the law alone; the Ergun check is made at 0.5 m/s,
+// the 0.3 m/s ratio printed (docs/coupling.md).
 TEST(CoupledPackedBed, PressureDropMatchesErgunBelowMinimumFluidization) {
-  const double u = 0.3;
-  BedColumn bed(u, true, 1e-4);
-  double last = 0, change = 0;
-  for (int k = 0; k < 400; ++k) {
-    bed.solver->step();
-    const double dp = bed.pressure_drop();
-    change = std::abs(dp - last);
-    last = dp;
+  for (double u : {0.3, 0.5}) {
+    BedColumn bed(u, true, 1e-4);
+    double last = 0, change = 0;
+    for (int k = 0; k < 400; ++k) {
+      bed.solver->step();
+      const double dp = bed.pressure_drop();
+      change = std::abs(dp - last);
+      last = dp;
+    }
+    const double e = bed.voidage(), length = bed.bed_length();
+    const double ergun = ergun_gradient(e, u) * length;
+    const double di_felice = di_felice_gradient(e, u) * length;
+    std::cout << "packed bed: U " << u << " m/s, voidage " << e << ", L " << length << " m: dp "
+              << last << " Pa (last change " << change << "), Ergun " << ergun << " Pa (ratio "
+              << last / ergun << "), uniform Di Felice " << di_felice << " Pa (ratio "
+              << last / di_felice << ")\n";
+    EXPECT_LT(change, 1e-5 * last);  // steady
+    EXPECT_NEAR(last, di_felice, 0.02 * di_felice);
+    if (u > 0.4) {
+      EXPECT_NEAR(last, ergun, 0.10 * ergun);
+    }
   }
-  const double e = bed.voidage(), length = bed.bed_length();
-  const double ergun = ergun_gradient(e, u) * length;
-  const double di_felice = di_felice_gradient(e, u) * length;
-  std::cout << "packed bed: U " << u << " m/s, voidage " << e << ", L " << length << " m: dp "
-            << last << " Pa (last change " << change << "), Ergun " << ergun << " Pa (ratio "
-            << last / ergun << "), uniform Di Felice " << di_felice << " Pa (ratio "
-            << last / di_felice << ")\n";
-  EXPECT_LT(change, 1e-5 * last);  // steady
-  EXPECT_NEAR(last, ergun, 0.10 * ergun);
 }
 
 // The fluidization curve of the same bed, free now (contacts of Table 1, k_n 1e3 N/m with the
