@@ -231,7 +231,9 @@ class KEpsilon final : public TurbulenceModel {
           s2 += 2.0 * sab * sab;
         }
       }
-      production[i] = mu_t_[i] * s2;
+      // Production limiter (Menter 1994): G_k <= 10 rho eps, so that an impulsive start or
+      // the shear between packed and open cells of a bed cannot run k away.
+      production[i] = std::min(mu_t_[i] * s2, settings_.production_limit * rho * eps[i]);
     }
     // Wall cells: G_k from the wall shear and eps fixed, averaged over the cell's wall faces.
     std::vector<double> wall_g(nc, 0.0), wall_eps(nc, 0.0);
@@ -340,7 +342,9 @@ class KEpsilon final : public TurbulenceModel {
     const double c_mu = settings_.constants.c_mu;
     for (int i = 0; i < mesh_->n_cells(); ++i) {
       const double kk = k_.values()[i];
-      mu_t_[i] = fluid_.density * c_mu * kk * kk / eps_.values()[i];
+      // Bounded by viscosity_ratio_limit * mu (as commercial codes do, 1e5 by default).
+      mu_t_[i] = std::min(fluid_.density * c_mu * kk * kk / eps_.values()[i],
+                          settings_.viscosity_ratio_limit * fluid_.viscosity);
     }
   }
 

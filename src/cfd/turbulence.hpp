@@ -100,6 +100,9 @@ struct TurbulenceSettings {
   LinearSolverSettings solver{"bicgstab_diagonal", 1e-8, 1000};
   double k_min = 1e-10;  // bounds: k, eps >= these
   double epsilon_min = 1e-12;
+  // G_k <= production_limit rho eps (Menter's limiter, 10) and mu_t <= viscosity_ratio_limit mu.
+  double production_limit = 10.0;
+  double viscosity_ratio_limit = 1e5;
   bool report_final_residuals = false;  // fill final_residuals() (a matrix product per solve)
 };
 

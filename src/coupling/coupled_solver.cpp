@@ -86,7 +86,7 @@ void CoupledSolver::exchange_with_particles() {
   const auto nc = static_cast<std::size_t>(mesh_->n_cells());
   reconstruct_gas_velocity();
   dem::ParticleStore2& p = dem_->particles();
-  exchange(*mesh_, locator_, settings_.models, gas_.gas, settings_.gravity,
+  exchange(*mesh_, void_fraction_.shares(), settings_.models, gas_.gas, settings_.gravity,
            settings_.void_fraction.depth, gas_velocity_, gas_temperature(),
            void_fraction_.void_fraction(), p, sources_);
   // The gas's implicit drag acts on its own cell velocity u: the explicit part takes

@@ -3,31 +3,44 @@
 #include <cmath>
 #include <numbers>
 
-#include "coupling/drag/di_felice.hpp"
+#include "core/error.hpp"
 #include "coupling/nusselt/ranz_marshall.hpp"
 
 namespace ember::coupling {
 
-void exchange(const mesh::Mesh& mesh, const CellLocator& locator, const ExchangeModels& models,
+void exchange(const mesh::Mesh& mesh, const CellShares& shares, const ExchangeModels& models,
               const GasProperties& gas, const Vec2& gravity, double depth,
               const std::vector<Vec2>& gas_velocity, const std::vector<double>& gas_temperature,
               const std::vector<double>& void_fraction, dem::ParticleStore2& p,
               ExchangeSources& sources) {
+  if (shares.offsets.size() != p.size() + 1) {
+    throw Error(
+        "exchange: the cell shares are not of these particles (compute the void fraction "
+        "first)");
+  }
   const auto n_cells = static_cast<std::size_t>(mesh.n_cells());
   sources.momentum_explicit.assign(n_cells, {});
   sources.momentum_implicit.assign(n_cells, 0.0);
   sources.heat.assign(n_cells, 0.0);
   const double prandtl = gas.viscosity * gas.heat_capacity / gas.conductivity;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const int cell = locator.locate(p.position(i));
-    if (cell < 0) {  // outside the gas: no exchange
+    const std::uint32_t begin = shares.offsets[i], end = shares.offsets[i + 1];
+    if (begin == end) {  // outside the gas: no exchange
       p.external_force[0][i] = p.external_force[1][i] = p.external_heat_rate[i] = 0;
       continue;
     }
-    const auto c = static_cast<std::size_t>(cell);
+    // The gas at the particle: its cells weighted by its share of each.
+    Vec2 u{};
+    double alpha = 0, t_gas = 0;
+    for (std::uint32_t k = begin; k < end; ++k) {
+      const auto c = static_cast<std::size_t>(shares.cells[k]);
+      const double w = shares.weights[k];
+      u += w * gas_velocity[c];
+      alpha += w * void_fraction[c];
+      t_gas += w * gas_temperature[c];
+    }
     const double d = 2 * p.radius[i];
-    const double alpha = void_fraction[c];
-    const Vec2 slip = gas_velocity[c] - p.velocity(i);
+    const Vec2 slip = u - p.velocity(i);
     const double speed = norm(slip);
     const Vec2 drag = models.drag->force(slip, alpha, d, gas.density, gas.viscosity);
     const double beta = speed > 0 ? norm(drag) / speed : 0.0;
@@ -36,15 +49,18 @@ void exchange(const mesh::Mesh& mesh, const CellLocator& locator, const Exchange
     p.external_force[0][i] = drag[0] + buoyancy[0];
     p.external_force[1][i] = drag[1] + buoyancy[1];
     const double re = gas.density * d * alpha * speed / gas.viscosity;  // Eq. 28
-    const double q =
-        RanzMarshall::heat_rate(models.nusselt->nusselt(re, prandtl), d, gas.conductivity,
-                                gas_temperature[c], p.temperature[i]);
+    const double q = RanzMarshall::heat_rate(models.nusselt->nusselt(re, prandtl), d,
+                                             gas.conductivity, t_gas, p.temperature[i]);
     p.external_heat_rate[i] = q;
-    // Eqs. 30, 33: the reactions, per unit cell volume V = area x d_p (Eq. 20).
-    const double volume = mesh.cell_volumes[c] * depth;
-    sources.momentum_explicit[c] += (1.0 / volume) * (beta * p.velocity(i) - buoyancy);
-    sources.momentum_implicit[c] += beta / volume;
-    sources.heat[c] -= q / volume;
+    // Eqs. 30, 33: the reactions, per unit cell volume V = area x d_p (Eq. 20), shared out.
+    const Vec2 explicit_part = beta * p.velocity(i) - buoyancy;
+    for (std::uint32_t k = begin; k < end; ++k) {
+      const auto c = static_cast<std::size_t>(shares.cells[k]);
+      const double w = shares.weights[k] / (mesh.cell_volumes[c] * depth);
+      sources.momentum_explicit[c] += w * explicit_part;
+      sources.momentum_implicit[c] += w * beta;
+      sources.heat[c] -= w * q;
+    }
   }
 }
 

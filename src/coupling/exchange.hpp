@@ -2,19 +2,21 @@
 // the gas-particle convection (Eqs. 31-32), and their reactions on the gas per cell (Eqs. 30
 // and 33), so that Newton's third law and the heat balance hold to round-off.
 //
-// Each particle takes the gas state of the cell that holds its centre (the paper's "particles
-// in the CFD cell" of Eq. 30) and the void fraction there. The reaction on the gas is split for
-// the semi-implicit momentum equation: the drag is F_d = beta (u - v) with
-// beta = |F_d| / |u - v| per particle, so the cell source -sum(F_d + F_b) / V becomes
-// S = explicit - implicit_coefficient * u_cell with explicit = sum(beta v - F_b) / V and
-// implicit_coefficient = sum(beta) / V (V = cell area x d_p, Eq. 20). The particle sees exactly
-// beta (u_cell - v): the gas's source at the same u_cell is exactly minus it.
+// Each particle sees the gas of the cells it overlaps, weighted by its share of each (the
+// void fraction's CellShares, Eq. 20): u_p = sum_c w_c u_c, alpha_p = sum_c w_c alpha_c,
+// T_p = sum_c w_c T_c; its reaction on the gas (Eqs. 30, 33) goes to the same cells with the same
+// weights, so that drag acts where the solids are (a cell that holds a part of a particle but
+// not its centre is not left without drag, which let the gas race along the walls and the tube).
+// The reaction is split for the semi-implicit momentum equation: F_d = beta (u_p - v) with
+// beta = |F_d| / |u_p - v|, and cell c receives explicit w_c (beta v - F_b) / V_c and implicit
+// coefficient w_c beta / V_c (V = cell area x d_p), so that at the gas velocities the particle
+// saw, sum_c V_c (explicit_c - implicit_c u_c) = -(F_d + F_b) exactly.
 #pragma once
 
 #include <vector>
 
-#include "coupling/cell_locator.hpp"
 #include "coupling/models.hpp"
+#include "coupling/void_fraction.hpp"
 #include "dem/particle_store.hpp"
 #include "mesh/mesh.hpp"
 
@@ -41,8 +43,9 @@ struct ExchangeModels {
 
 // Sets every particle's external_force (drag + buoyancy) and external_heat_rate (Eq. 31), and
 // fills `sources` per cell. gas_velocity, gas_temperature, void_fraction are cell fields;
-// depth is d_p of Eq. 20.
-void exchange(const mesh::Mesh& mesh, const CellLocator& locator, const ExchangeModels& models,
+// `shares` the particles' cells and weights (VoidFraction::shares(), of these particles in this
+// order); depth is d_p of Eq. 20.
+void exchange(const mesh::Mesh& mesh, const CellShares& shares, const ExchangeModels& models,
               const GasProperties& gas, const Vec2& gravity, double depth,
               const std::vector<Vec2>& gas_velocity, const std::vector<double>& gas_temperature,
               const std::vector<double>& void_fraction, dem::ParticleStore2& particles,

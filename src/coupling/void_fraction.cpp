@@ -28,28 +28,44 @@ VoidFraction::VoidFraction(const mesh::Mesh& mesh, const CellLocator& locator,
 void VoidFraction::compute(const dem::ParticleStore2& p) {
   std::fill(solids_volume_.begin(), solids_volume_.end(), 0.0);
   outside_ = 0;
+  shares_.offsets.assign(1, 0);
+  shares_.cells.clear();
+  shares_.weights.clear();
   const double weight = 1.0 / static_cast<double>(samples_.size());
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Vec2 centre = p.position(i);
     const int home = locator_.locate(centre);
     if (home < 0) {
       ++outside_;
+      shares_.offsets.push_back(static_cast<std::uint32_t>(shares_.cells.size()));
       continue;
     }
     const double r = p.radius[i];
-    const double volume = 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    const std::size_t first = shares_.cells.size();
     // A particle wholly inside its cell (the common case in cells larger than a particle) puts
     // every sample point there: no need to locate them.
     if (locator_.distance_to_edges(home, centre) >= r) {
-      solids_volume_[static_cast<std::size_t>(home)] += volume;
-      continue;
+      shares_.cells.push_back(home);
+      shares_.weights.push_back(1.0);
+    } else {
+      for (const Vec2& s : samples_) {
+        const Vec2 at = centre + r * s;
+        int cell = locator_.contains(home, at) ? home : locator_.locate(at);
+        if (cell < 0) cell = home;
+        std::size_t k = first;
+        while (k < shares_.cells.size() && shares_.cells[k] != cell) ++k;
+        if (k == shares_.cells.size()) {
+          shares_.cells.push_back(cell);
+          shares_.weights.push_back(0.0);
+        }
+        shares_.weights[k] += weight;
+      }
     }
-    for (const Vec2& s : samples_) {
-      const Vec2 at = centre + r * s;
-      int cell = locator_.contains(home, at) ? home : locator_.locate(at);
-      if (cell < 0) cell = home;
-      solids_volume_[static_cast<std::size_t>(cell)] += weight * volume;
+    const double volume = 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    for (std::size_t k = first; k < shares_.cells.size(); ++k) {
+      solids_volume_[static_cast<std::size_t>(shares_.cells[k])] += shares_.weights[k] * volume;
     }
+    shares_.offsets.push_back(static_cast<std::uint32_t>(shares_.cells.size()));
   }
   for (int c = 0; c < mesh_.n_cells(); ++c) {
     void_fraction_[static_cast<std::size_t>(c)] =

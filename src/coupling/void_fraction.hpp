@@ -11,6 +11,7 @@
 // cell shares to a few percent of a particle for cells larger than a particle).
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "coupling/cell_locator.hpp"
@@ -18,6 +19,17 @@
 #include "mesh/mesh.hpp"
 
 namespace ember::coupling {
+
+// Each particle's share of the cells it overlaps (the weights of its sample points), for the
+// particles in their order at the last compute(): particle i's shares are entries
+// offsets[i] .. offsets[i + 1] of cells and weights; the weights sum to one (no entries: the
+// particle's centre is outside the mesh). The exchange spreads a particle's reaction on the gas
+// with the same weights, so that drag acts where the solids are.
+struct CellShares {
+  std::vector<std::uint32_t> offsets;
+  std::vector<int> cells;
+  std::vector<double> weights;
+};
 
 struct VoidFractionSettings {
   double depth = 0;        // d_p: the depth of the 2D cells (Eq. 20) [m]
@@ -37,6 +49,7 @@ class VoidFraction {
   [[nodiscard]] const std::vector<double>& void_fraction() const { return void_fraction_; }
   // The same before the bound (may be negative in cells smaller than a particle).
   [[nodiscard]] double unbounded_void_fraction(int cell) const;
+  [[nodiscard]] const CellShares& shares() const { return shares_; }
   // Particles whose centre lies outside the mesh in the last compute() (not counted).
   [[nodiscard]] std::size_t particles_outside() const { return outside_; }
 
@@ -46,6 +59,7 @@ class VoidFraction {
   VoidFractionSettings settings_;
   std::vector<Vec2> samples_;  // on the unit circle's disk
   std::vector<double> solids_volume_, void_fraction_;
+  CellShares shares_;
   std::size_t outside_ = 0;
 };
 

@@ -137,9 +137,12 @@ TEST(Exchange, MomentumAndHeatBalanceToRoundOff) {
     p.v[0].back() = uv(rng);
     p.v[1].back() = uv(rng);
   }
+  // Particles straddle cells (1 mm beads, 5 mm cells): their reactions are shared out.
+  VoidFraction vf(mesh, locator, {kD, 0.3, 16});
+  vf.compute(p);
   ExchangeSources sources;
-  exchange(mesh, locator, ExchangeModels{}, GasProperties{}, {{0, -kG}}, kD, u, temperature, alpha,
-           p, sources);
+  exchange(mesh, vf.shares(), ExchangeModels{}, GasProperties{}, {{0, -kG}}, kD, u, temperature,
+           alpha, p, sources);
   Vec2 on_particles{}, on_gas{};
   double heat_particles = 0, heat_gas = 0, scale = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
