@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# Fuzzes the case-file loader, the mesh reader and ember's own mesh checks with libFuzzer (docs/run-control.md,
-# "Fuzzing"): builds tests/fuzz/ with clang and -fsanitize=fuzzer,address,undefined in
-# build-fuzz/, seeds each target's corpus from the project's own cases and test meshes, and runs
-# each for SECONDS (default 60). Any finding (a crash, a sanitizer report, an exception other
-# than ember::InputError, a hang past 10 s, a leak, more than 2 GB of memory) fails the run; the
-# input that caused it is kept as build-fuzz/findings/<target>-crash-* (or leak-, timeout-,
-# oom-), to replay with build-fuzz/tests/fuzz/<target> FILE.
+# Fuzzes the case-file loader, the mesh reader and ember's own mesh checks with libFuzzer
+# (docs/run-control.md, "Fuzzing"): builds tests/fuzz/ with clang and
+# -fsanitize=fuzzer,address,undefined in build-fuzz/, seeds each target's corpus from the
+# project's own cases and test meshes, and runs each for SECONDS (default 60). Any finding (a
+# crash, a sanitizer report, an exception other than ember::InputError, a hang past 10 s, a leak,
+# more than 2 GB of memory) fails the run, except a crash inside Gmsh's own reader (reported,
+# kept as build-fuzz/findings/gmsh-*). The input is kept as build-fuzz/findings/<target>-crash-*
+# (or leak-, timeout-, oom-), to replay with build-fuzz/tests/fuzz/fuzz_<target> FILE.
 #   bash tools/fuzz.sh            # CI: 60 s each
 #   bash tools/fuzz.sh 3600       # by hand: an hour each; the corpus grows in build-fuzz/corpus/
 set -euo pipefail
@@ -56,12 +57,19 @@ export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS="suppressions=$(pwd)/tools/lsan.supp"
 status=0
+# Findings of earlier runs move aside (build-fuzz/findings/earlier/): each run reports its own.
+mkdir -p build-fuzz/findings/earlier
+find build-fuzz/findings -maxdepth 1 -type f -exec mv {} build-fuzz/findings/earlier/ \;
 for target in case_loader mesh_reader mesh_builder; do
   echo "== fuzz_$target: $seconds s"
-  dict=()
-  [ -f "tests/fuzz/$target.dict" ] && dict=(-dict="tests/fuzz/$target.dict")
-  [ -f "build-fuzz/$target.dict" ] && dict=(-dict="build-fuzz/$target.dict")
-  if ! "build-fuzz/tests/fuzz/fuzz_$target" "${dict[@]}" -max_total_time="$seconds" -timeout=10 \
+  options=()
+  [ -f "tests/fuzz/$target.dict" ] && options+=(-dict="tests/fuzz/$target.dict")
+  [ -f "build-fuzz/$target.dict" ] && options+=(-dict="build-fuzz/$target.dict")
+  # Gmsh 4.8's own MSH reader crashes on some damaged files (the gmsh command too): the mesh
+  # reader runs in fork mode, going on after a crash, and each crash is replayed below to tell
+  # Gmsh's from ember's.
+  [ "$target" = mesh_reader ] && options+=(-fork=1 -ignore_crashes=1 -ignore_timeouts=0 -ignore_ooms=0)
+  if ! "build-fuzz/tests/fuzz/fuzz_$target" "${options[@]}" -max_total_time="$seconds" -timeout=10 \
     -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
     -artifact_prefix="build-fuzz/findings/$target-" "$corpus/$target" 2>"build-fuzz/fuzz_$target.log"; then
     status=1
@@ -70,7 +78,30 @@ for target in case_loader mesh_reader mesh_builder; do
     tail -60 "build-fuzz/fuzz_$target.log"
   else
     grep -E "^#[0-9]+.*DONE|stat::number_of_executed_units|stat::average_exec_per_sec" \
-      "build-fuzz/fuzz_$target.log" || true
+      "build-fuzz/fuzz_$target.log" ||
+      grep -o -E "#[0-9]+: cov.*" "build-fuzz/fuzz_$target.log" | tail -1 || true  # fork mode
+  fi
+done
+
+# The mesh reader's crashes: Gmsh's own when the innermost frame of the first stack that is not
+# the sanitizers', libFuzzer's, libc's or libstdc++'s lies in libgmsh; reported and kept as
+# build-fuzz/findings/gmsh-*. Any other is ember's and fails the run.
+for f in build-fuzz/findings/mesh_reader-crash-*; do
+  [ -e "$f" ] || continue
+  report=$(build-fuzz/tests/fuzz/fuzz_mesh_reader "$f" 2>&1 || true)
+  frame=$(awk '/^ +#[0-9]+ /{seen=1; print; next} seen{exit}' <<<"$report" |
+    grep -v -E '__interceptor_|__asan|__sanitizer|__ubsan|operator (new|delete)|fuzzer::|libc\.so|libstdc\+\+\.so' |
+    head -1)
+  if grep -q 'libgmsh\.so' <<<"$frame"; then
+    mv "$f" "build-fuzz/findings/gmsh-${f##*/}"
+    echo "fuzz_mesh_reader: a crash inside Gmsh's own reader, not in ember's code (kept as" \
+      "build-fuzz/findings/gmsh-${f##*/}):"
+    grep -m1 -E 'ERROR|SUMMARY' <<<"$report" || true
+    echo "$frame"
+  else
+    status=1
+    echo "fuzz_mesh_reader: a crash in ember's code with $f:"
+    head -40 <<<"$report"
   fi
 done
 exit $status

@@ -40,8 +40,10 @@ class WriteError : public Error {
 void write_file_atomically(const std::filesystem::path& path,
                            const std::function<void(std::ostream&)>& write);
 
-// For writers that need a file name (HDF5): write(tmp_path) creates and closes the file, then it
-// is fsynced and renamed to `path`, and the folder fsynced.
+// For writers that need a file name (a library that writes the file itself): write(tmp_path)
+// creates and closes the file, then it is fsynced and renamed to `path`, and the folder fsynced.
+// How a refused write inside `write` is reported is up to it; HDF5 files are made in memory and
+// written with write_file_atomically instead (io/hdf5_file.hpp, Hdf5File::create_in_memory).
 void write_path_atomically(const std::filesystem::path& path,
                            const std::function<void(const std::filesystem::path&)>& write);
 

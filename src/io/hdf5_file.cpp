@@ -256,7 +256,7 @@ Hdf5File::~Hdf5File() {
 void Hdf5File::close() {
   if (id_ < 0) return;
   const QuietErrors quiet;
-  // The identifier is given up either way: HDF5 keeps what it could not write to itself.
+  // The identifier is given up even when closing fails: it cannot be closed twice.
   check(H5Fclose(std::exchange(id_, -1)), fmt::format("closing '{}'", path_.string()));
 }
 
