@@ -37,6 +37,7 @@ void prepare_gas(CaseSetup& s, const std::string& where) {
   const config::GasConfig& g = *c.gas;
   check_name(where, "gas.turbulence", g.turbulence, cfd::turbulence_model_names());
   check_name(where, "gas.convection", g.convection, cfd::convection_scheme_names());
+  check_name(where, "gas.energy_convection", g.energy_convection, cfd::convection_scheme_names());
   std::vector<std::string> drags, nusselts;
   for (const auto& m : coupling::drag_models) drags.emplace_back(m.name);
   for (const auto& m : coupling::nusselt_models) nusselts.emplace_back(m.name);
@@ -57,7 +58,8 @@ void prepare_gas(CaseSetup& s, const std::string& where) {
   gas.flow.pressure_solver = {"cg_ic", g.pressure_tolerance, 4000};
   gas.turbulence_settings.solver = {"bicgstab_ilu", g.momentum_tolerance, 1000};
   gas.turbulence_settings.relaxation = 1.0;  // transient: the time term bounds the update
-  gas.energy_settings = {g.convection, {"bicgstab_ilu", g.momentum_tolerance, 1000}, 1.0, "energy"};
+  gas.energy_settings = {
+      g.energy_convection, {"bicgstab_ilu", g.momentum_tolerance, 1000}, 1.0, "energy"};
 
   for (const std::string& patch : s.mesh.patch_names()) {
     const auto it = std::find_if(g.boundaries.begin(), g.boundaries.end(),

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 
 #include "core/error.hpp"
@@ -30,6 +31,19 @@ class LinearUpwind final : public ConvectionScheme {
   bool needs_gradient() const override { return true; }
 };
 
+// linear_upwind with the face value clipped to the range of the two cells it lies between: no
+// new extremum at a face, so a convected temperature stays within its bounds (the unlimited
+// scheme undershoots at steep fronts: 264 K from 273 K inflow next to a hot wall).
+class BoundedLinearUpwind final : public ConvectionScheme {
+ public:
+  double face_value(const FaceStencil& s) const override {
+    const double value = s.phi_upwind + dot(s.grad_upwind, s.to_face);
+    return std::clamp(value, std::min(s.phi_upwind, s.phi_downwind),
+                      std::max(s.phi_upwind, s.phi_downwind));
+  }
+  bool needs_gradient() const override { return true; }
+};
+
 template <class T>
 std::unique_ptr<ConvectionScheme> make() {
   return std::make_unique<T>();
@@ -39,10 +53,11 @@ struct Entry {
   std::string_view name;
   std::unique_ptr<ConvectionScheme> (*make)();
 };
-const std::array<Entry, 3> kSchemes{{
+const std::array<Entry, 4> kSchemes{{
     {"upwind", make<Upwind>},
     {"central", make<Central>},
     {"linear_upwind", make<LinearUpwind>},
+    {"bounded_linear_upwind", make<BoundedLinearUpwind>},
 }};
 
 }  // namespace

@@ -9,8 +9,9 @@
 //   linear_upwind  phi_f = phi_U + grad phi_U . (x_f - x_U)       (second order; the
 //                  gradient-reconstructed upwind-biased scheme for unstructured cells, Moukalled
 //                  et al. Sec. 11.4 "second order upwind"; OpenFOAM's linearUpwind)
-// Usage: `convection: linear_upwind`. Limitations: no limiter yet (the scheme is unbounded near
-// steep fronts; a bounded variant is a new registry line).
+//   bounded_linear_upwind  linear_upwind with phi_f clipped to [min, max] of phi_U and phi_D
+//                  (no new extrema at faces; first order where it clips)
+// Usage: `convection: linear_upwind`.
 #pragma once
 
 #include <memory>

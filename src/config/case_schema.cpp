@@ -403,10 +403,17 @@ std::vector<KeySpec> build_case_schema() {
       {.path = "gas.convection",
        .type = K::string,
        .presence = P::defaulted,
-       .description = "convection scheme of momentum and energy (registry name: "
-                      "linear_upwind, upwind, central)",
+       .description = "convection scheme of momentum (registry name: "
+                      "linear_upwind, bounded_linear_upwind, upwind, central)",
        .default_value = std::string("linear_upwind"),
        .bind = member(&CaseConfig::gas, &GasConfig::convection)},
+      {.path = "gas.energy_convection",
+       .type = K::string,
+       .presence = P::defaulted,
+       .description = "convection scheme of the energy equation (registry name; bounded keeps "
+                      "the temperature within its bounds)",
+       .default_value = std::string("bounded_linear_upwind"),
+       .bind = member(&CaseConfig::gas, &GasConfig::energy_convection)},
       {.path = "gas.outer_iterations",
        .type = K::integer,
        .presence = P::defaulted,

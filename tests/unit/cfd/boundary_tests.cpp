@@ -91,6 +91,14 @@ TEST(ConvectionSchemes, FaceValues) {
   EXPECT_DOUBLE_EQ(make_convection_scheme("upwind")->face_value(s), 2.0);
   EXPECT_DOUBLE_EQ(make_convection_scheme("central")->face_value(s), 2.5);
   EXPECT_DOUBLE_EQ(make_convection_scheme("linear_upwind")->face_value(s), 2.0 + 0.1 - 0.4);
+  // Bounded: the linear-upwind value 1.7 lies below both cells, so it is clipped to 2; inside
+  // the range it is the linear-upwind value.
+  const auto bounded = make_convection_scheme("bounded_linear_upwind");
+  EXPECT_DOUBLE_EQ(bounded->face_value(s), 2.0);
+  s.grad_upwind = Vec3{{1.0, 2.0, 0.0}};
+  EXPECT_DOUBLE_EQ(bounded->face_value(s), 2.0 + 0.1 + 0.4);
+  s.grad_upwind = Vec3{{10.0, 10.0, 0.0}};
+  EXPECT_DOUBLE_EQ(bounded->face_value(s), 4.0);
 }
 
 // Every patch needs exactly one condition, on a patch that exists.
