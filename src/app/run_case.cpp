@@ -411,6 +411,7 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
   const double progress_every = on_terminal ? 0.5 : 10.0;  // wall seconds
   double last_progress = 0;
   const std::int64_t first_step = state.run_step;
+  double output_seconds = 0;  // particle snapshots and checkpoints of the run phase [s]
   Stopwatch run_clock;
   const auto progress = [&](std::int64_t k) {
     const double now = run_clock.seconds();
@@ -450,11 +451,18 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
       }
     } catch (const RunError& e) {
       clear_progress();
-      fail(fmt::format("{} (at t = {:.6g} s, step {})", e.what(), solver.time(),
-                       solver.step_count()));
+      const std::string what = e.what();
+      const bool linear_solver = what.find("did not converge") != std::string::npos;
+      fail(fmt::format("{} (at t = {:.6g} s, step {}){}", what, solver.time(), solver.step_count(),
+                       linear_solver ? "; likely causes: a tolerance the solver cannot reach "
+                                       "(gas.pressure_tolerance, gas.momentum_tolerance), or a gas "
+                                       "state already diverging (see the last gas snapshot)"
+                                     : ""));
     }
     state.run_step = k;
+    Stopwatch output_clock;
     snapshots.maybe_write(solver.time(), dt);
+    output_seconds += output_clock.seconds();
     const Request request = control.poll(reached(k, control_files_every));
     const bool scheduled = reached(k, checkpoint_every);
     const bool last = k == until_step;
@@ -469,7 +477,9 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
       if (checkpoint || reached(k, good_state_every)) last_good = capture();
     }
     if (checkpoint) {
+      output_clock.restart();
       const fs::path path = save(*last_good);
+      output_seconds += output_clock.seconds();
       if (gas) gas->write_profile();
       // The lists are rebuilt at the next step, as a run resumed from this checkpoint does.
       solver.particles_changed();
@@ -525,12 +535,13 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
         "  \"particle_steps_per_second\": {:.6g},\n  \"neighbour_rebuilds\": {},\n"
         "  \"resumed\": {},\n  \"finished\": {},\n  \"run_phase_time\": {:.9g},\n"
         "  \"simulated_seconds_per_wall_hour\": {:.6g},\n"
+        "  \"particle_output_and_checkpoint_seconds\": {:.6g},\n"
         "  \"wall_heat_rate_into_particles_W\": {{\n{}\n  }}{}\n}}\n",
         c.name, solver.particles().size(), solver.time(), solver.step_count(), state.settle_time,
         state.settle_mean_kinetic_energy, wall_clock.seconds(), omp_get_max_threads(), rate,
         solver.statistics().rebuilds, resuming ? "true" : "false", stopped ? "false" : "true",
         static_cast<double>(state.run_step) * dt,
-        run_seconds > 0 ? simulated / run_seconds * 3600.0 : 0.0, walls_json,
+        run_seconds > 0 ? simulated / run_seconds * 3600.0 : 0.0, output_seconds, walls_json,
         gas ? ",\n" + gas->summary_json() : std::string());
   });
   if (stopped) return exit_code;

@@ -495,6 +495,30 @@ TEST(RunControl, TooFastParticleStopsTheRun) {
 }
 
 // A non-finite velocity in the initial state.
+// A gas linear solver that cannot reach its tolerance stops the run (exit code 3) with the
+// equation, the residual, the time and step, after writing the last good state, which loads.
+TEST(RunControl, GasSolverFailureStopsTheRun) {
+  const fs::path dir = test_folder();
+  write_bed(dir / "bed.h5", 200);
+  const fs::path c =
+      write_case(dir, "solver", 0.002,
+                 "gas:\n"
+                 "  pressure_tolerance: 1.0e-300\n"  // below round-off: CG runs out of iterations
+                 "  boundaries:\n"
+                 "    - {patch: inlet, type: velocity_inlet, velocity: [0.0, 1.2]}\n"
+                 "    - {patch: outlet, type: pressure_outlet}\n"
+                 "    - {patch: walls, type: wall}\n"
+                 "    - {patch: tube, type: wall, temperature: 373.0}\n");
+  const Result r = ember("run " + c.string() + " -o " + (dir / "run").string());
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("did not converge on the pressure"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(at t = "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("the last good state (t = 0 s, step 0)"), std::string::npos) << r.output;
+  const auto checkpoints = io::list_checkpoints(dir / "run");
+  ASSERT_EQ(checkpoints.size(), 1U);
+  EXPECT_EQ(io::read_checkpoint(checkpoints.front()).restart.extras.real.count("gas/p"), 1U);
+}
+
 TEST(RunControl, NonFiniteStateStopsTheRun) {
   const fs::path dir = test_folder();
   write_bed(dir / "bed.h5", 20, [](dem::ParticleStore2& p, std::size_t i) {
