@@ -54,6 +54,7 @@ class GasRun {
   SnapshotSeries snapshots_;
   double next_probe_ = 0;
   std::optional<coupling::TubeSample> last_;
+  double output_seconds_ = 0;  // tube statistics, probes.csv and gas snapshots [s]
 };
 
 }  // namespace ember::app

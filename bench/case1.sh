@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# case1.sh: Case 1 of the paper (17,100 beads of 1 mm, gas at 1.2 m/s, k-epsilon, energy, the hot
+# tube) for a short window from its packed bed, on 1 and 2 threads: simulated seconds per wall
+# hour and where the time goes (DEM, locating + void fraction, exchange, gas solver, output).
+#
+#   bash bench/case1.sh [--window SECONDS] [--threads "1 2"]
+#
+# The packed bed is made once by cases/paper/case1_fill.yaml (about two minutes) and kept as
+# runs/bench/case1_bed.h5, the bed `ember bench dem` uses too. Issue 4's target: the full 20 s of Case 1 in an hour (20 simulated
+# seconds per wall hour) on this 2-core machine. Needs a build (bash tools/quickstart.sh).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+window=0.05
+threads="1 2"
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --window) window="$2"; shift 2 ;;
+    --threads) threads="$2"; shift 2 ;;
+    *) echo "case1.sh: unknown option '$1' (--window, --threads)" >&2; exit 2 ;;
+  esac
+done
+ember=build/ember
+[ -x "$ember" ] || { echo "case1.sh: no $ember; run bash tools/quickstart.sh first" >&2; exit 2; }
+
+work=runs/bench
+bed="$work/case1_bed.h5"
+if [ ! -f "$bed" ]; then
+  echo "== filling the Case 1 bed (once): $ember run cases/paper/case1_fill.yaml"
+  OMP_WAIT_POLICY=PASSIVE "$ember" run cases/paper/case1_fill.yaml -o "$work/case1_fill" --overwrite
+  cp "$work/case1_fill/packed_bed.h5" "$bed"
+fi
+
+# Case 1 from the packed bed: the fill and restart blocks of case1.yaml give way to restart.read.
+mkdir -p "$work/case1"
+cp cases/paper/bed_with_tube.geo "$work/case1/"
+case_file="$work/case1/case1_from_bed.yaml"
+awk -v bed="$(realpath "$bed")" '
+  /^fill:/ || /^restart:/ { skip = 1; next }
+  skip && /^[^ #]/ { skip = 0 }
+  !skip { print }
+  END { print "restart:\n  read: " bed }
+' cases/paper/case1.yaml | sed 's/^name: case1$/name: case1_bench/' > "$case_file"
+
+for t in $threads; do
+  out="$work/case1/run_t$t"
+  echo "== Case 1, $window s of gas on $t thread(s)"
+  set +e
+  OMP_WAIT_POLICY=PASSIVE "$ember" run "$case_file" -o "$out" --overwrite --until "$window" -t "$t" \
+    > "$out.log" 2>&1
+  code=$?
+  set -e
+  if [ "$code" -ne 0 ] && [ "$code" -ne 4 ]; then
+    cat "$out.log" >&2
+    echo "case1.sh: the run failed (exit code $code)" >&2
+    exit "$code"
+  fi
+  /usr/bin/python3 - "$out/summary.json" "$t" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+sec = s["seconds"]
+parts = {"DEM (contacts, integration)": sec["dem"],
+         "locating + void fraction": sec["locate_and_void_fraction"],
+         "exchange (drag, heat)": sec["exchange"],
+         "gas solver": sec["gas"],
+         "output (tube statistics, gas, particles, checkpoints)":
+             sec["tube_statistics_and_gas_output"] + s["particle_output_and_checkpoint_seconds"]}
+total = sum(parts.values())
+print(f"threads {sys.argv[2]}: {s['run_phase_time']:.4g} s simulated in {total:.1f} s of wall "
+      f"time: {s['simulated_seconds_per_wall_hour']:.3g} simulated s per wall hour "
+      f"(20 s of Case 1 in {20 / max(s['simulated_seconds_per_wall_hour'], 1e-12):.1f} h)")
+for name, v in parts.items():
+    print(f"  {name:55s} {v:8.2f} s  {100 * v / total:5.1f}%")
+print(f"  gas steps of {s['gas_time_step']:g} s on {s['gas_cells']} cells: "
+      f"{1e3 * sec['gas'] / (s['run_phase_time'] / s['gas_time_step']):.2f} ms each; DEM "
+      f"{s['particle_steps_per_second']:.3g} particle-steps/s over the run")
+PY
+done
