@@ -76,7 +76,9 @@ class GmshSession {
   }
 
   // Runs a Gmsh call; with AbortOnError = 0 most failures are only logged, but some calls still
-  // throw their message as a std::string.
+  // throw their message as a std::string, and Gmsh's MSH reader lets standard exceptions out on
+  // some damaged files (std::bad_array_new_length from a negative count: found by
+  // tests/fuzz/fuzz_mesh_reader.cpp). ember's own InputError (read_model) passes through.
   template <class F>
   void run(std::string_view doing, F&& call) {
     try {
@@ -84,6 +86,15 @@ class GmshSession {
     } catch (const std::string& message) {
       check(doing);
       throw InputError(fmt::format("{}: Gmsh failed {}: {}", file_, doing, message));
+    } catch (const Error&) {
+      throw;
+    } catch (const std::exception& e) {
+      std::vector<std::string> errors = take_errors();
+      errors.push_back(
+          fmt::format("Gmsh stopped with {} (a damaged file, or one too large for "
+                      "memory)",
+                      e.what()));
+      fail(doing, errors);
     }
     check(doing);
   }

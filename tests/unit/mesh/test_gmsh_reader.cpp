@@ -260,5 +260,15 @@ TEST(GmshReader, SyntaxErrorThenAGoodFile) {
   EXPECT_NO_THROW((void)load_mesh(data_dir / "square.geo"));
 }
 
+// A damaged .msh (found by tests/fuzz/fuzz_mesh_reader.cpp) on which Gmsh 4.8's MSH 2.2 reader
+// throws std::bad_array_new_length instead of logging an error: an InputError naming the file,
+// not an unexpected failure, and Gmsh still reads the next file.
+TEST(GmshReader, StandardExceptionFromGmshIsAnInputError) {
+  const std::string message = input_error([] { (void)load_mesh(data_dir / "gmsh_throws.msh"); });
+  EXPECT_THAT(message, HasSubstr("gmsh_throws.msh: Gmsh failed to read the file"));
+  EXPECT_THAT(message, HasSubstr("Gmsh stopped with std::bad_array_new_length"));
+  EXPECT_NO_THROW((void)load_mesh(data_dir / "square.msh"));
+}
+
 }  // namespace
 }  // namespace ember::mesh
