@@ -77,8 +77,7 @@ void add_diffusion(const mesh::Mesh& m, std::span<const double> gamma,
     parts.diag_neighbour[f] = d;
     parts.source[f] = correct ? gamma[f] * dot(k, face_gradient(m, grad, f)) : 0.0;
   }
-#pragma omp parallel for schedule(static)
-  for (int f = ni; f < nf; ++f) {
+  for (int f = ni; f < nf; ++f) {  // a few hundred faces: serial
     const int b = f - ni;
     const double ga = gamma[f] * m.face_areas[f];
     parts.diag_owner[f] = -ga * bc.gradient_internal[b];
@@ -103,8 +102,7 @@ void diffusive_flux(const mesh::Mesh& m, std::span<const double> gamma,
     if (!grad.empty()) value += gamma[f] * dot(k, face_gradient(m, grad, f));
     flux[f] = value;
   }
-#pragma omp parallel for schedule(static)
-  for (int f = ni; f < nf; ++f) {
+  for (int f = ni; f < nf; ++f) {  // a few hundred faces: serial
     const int b = f - ni;
     const int p = m.owner[f];
     double value = bc.gradient_internal[b] * phi[p] + bc.gradient_boundary[b];
@@ -144,8 +142,7 @@ void add_convection(const mesh::Mesh& m, std::span<const double> mass_flux,
     }
     parts.source[f] = -deferred;
   }
-#pragma omp parallel for schedule(static)
-  for (int f = ni; f < nf; ++f) {
+  for (int f = ni; f < nf; ++f) {  // a few hundred faces: serial
     const int b = f - ni;
     const double flux = mass_flux[f];
     parts.diag_owner[f] = flux * bc.value_internal[b];

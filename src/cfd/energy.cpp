@@ -52,6 +52,7 @@ double EnergySolver::iterate(const FlowSolver& flow, const TurbulenceModel* turb
   // faces' value (without alpha), then alpha multiplies all.
   FaceScalarField mu_t_f(m.n_faces(), 0.0);
   if (turbulence) mu_t_f = interpolate(m, turbulence->turbulent_viscosity());
+#pragma omp parallel for schedule(static)
   for (int f = 0; f < m.n_faces(); ++f) {
     gamma_[f] = thermal_.conductivity / cp + mu_t_f[f] / thermal_.prandtl_turbulent;
   }
@@ -59,9 +60,11 @@ double EnergySolver::iterate(const FlowSolver& flow, const TurbulenceModel* turb
     const double prandtl = fluid_.viscosity * cp / thermal_.conductivity;
     turbulence->thermal_wall_diffusivity(prandtl, thermal_.prandtl_turbulent, gamma_);
   }
+#pragma omp parallel for schedule(static)
   for (int f = 0; f < m.n_faces(); ++f) gamma_[f] *= alpha_f[f];
 
   CellScalarField source(nc), rho_alpha(nc), rho_alpha_old(nc);
+#pragma omp parallel for schedule(static)
   for (int c = 0; c < nc; ++c) {
     source[c] = q_[c] / cp;
     rho_alpha[c] = fluid_.density * alpha[c];

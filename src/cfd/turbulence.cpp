@@ -223,6 +223,7 @@ class KEpsilon final : public TurbulenceModel {
     // G_k = mu_t 2 S_ij S_ij.
     const std::array<CellVectorField, 3> grad = flow.velocity_gradient();
     CellScalarField production(nc);
+#pragma omp parallel for schedule(static)
     for (int i = 0; i < nc; ++i) {
       double s2 = 0.0;
       for (int a = 0; a < dim; ++a) {
@@ -258,6 +259,7 @@ class KEpsilon final : public TurbulenceModel {
     const FaceScalarField alpha_f = interpolate(m, alpha);
     const FaceScalarField mu_t_f = interpolate(m, mu_t_);
     CellScalarField rho_alpha(nc), rho_alpha_old(nc);
+#pragma omp parallel for schedule(static)
     for (int i = 0; i < nc; ++i) {
       rho_alpha[i] = rho * alpha[i];
       rho_alpha_old[i] = rho * flow.void_fraction_old()[i];
@@ -270,8 +272,10 @@ class KEpsilon final : public TurbulenceModel {
 
     // Eq. 21: S = alpha G_k - alpha rho (eps/k) k, the sink implicit in k (Patankar Sec. 7.2).
     FaceScalarField gamma(m.n_faces());
+#pragma omp parallel for schedule(static)
     for (int f = 0; f < m.n_faces(); ++f) gamma[f] = alpha_f[f] * (mu + mu_t_f[f] / c.sigma_k);
     CellScalarField s_e(nc), s_i(nc);
+#pragma omp parallel for schedule(static)
     for (int i = 0; i < nc; ++i) {
       s_e[i] = alpha[i] * production[i];
       s_i[i] = alpha[i] * rho * eps[i] / k[i];
@@ -284,7 +288,9 @@ class KEpsilon final : public TurbulenceModel {
     // Eq. 22: S = alpha (eps/k) c1 G_k - alpha c2 rho (eps/k) eps. Wall cells are fixed by a
     // large source pair (Patankar Sec. 7.2's "fixed value in a cell"), scaled on the cell's
     // own coefficients so the system stays well conditioned.
+#pragma omp parallel for schedule(static)
     for (int f = 0; f < m.n_faces(); ++f) gamma[f] = alpha_f[f] * (mu + mu_t_f[f] / c.sigma_eps);
+#pragma omp parallel for schedule(static)
     for (int i = 0; i < nc; ++i) {
       const double ratio = eps[i] / k[i];
       s_e[i] = alpha[i] * c.c1 * ratio * production[i];
@@ -297,6 +303,7 @@ class KEpsilon final : public TurbulenceModel {
     }
     eps_.iterate(terms);
 
+#pragma omp parallel for schedule(static)
     for (int i = 0; i < nc; ++i) {
       k[i] = std::max(k[i], settings_.k_min);
       eps[i] = std::max(eps[i], settings_.epsilon_min);
@@ -306,6 +313,7 @@ class KEpsilon final : public TurbulenceModel {
     // mu_eff on the faces; wall faces get the wall-function viscosity.
     FaceScalarField& mu_eff = flow.effective_viscosity();
     const FaceScalarField mu_t_new = interpolate(m, mu_t_);
+#pragma omp parallel for schedule(static)
     for (int f = 0; f < m.n_faces(); ++f) mu_eff[f] = mu + mu_t_new[f];
     for (const WallFace& w : walls_) {
       const double y_plus = rho * cmu25 * std::sqrt(k[w.cell]) * w.y / mu;
@@ -340,6 +348,7 @@ class KEpsilon final : public TurbulenceModel {
  private:
   void update_viscosity() {
     const double c_mu = settings_.constants.c_mu;
+#pragma omp parallel for schedule(static)
     for (int i = 0; i < mesh_->n_cells(); ++i) {
       const double kk = k_.values()[i];
       // Bounded by viscosity_ratio_limit * mu (as commercial codes do, 1e5 by default).
