@@ -1,10 +1,12 @@
 # The quick case: a small bed with a hot tube, filled with 3,000 glass beads of 1 mm that fall
 # and settle around the tube; then air blows in at 1.2 m/s (about twice u_mf, as Case 1 of the
-# paper) and the bed bubbles around the hot tube for half a second. About a minute on two cores.
+# paper) and the bed lifts and starts to bubble around the hot tube (0.15 s). About a minute on
+# two cores.
 # See README.md beside this file.
 name: quick
 mesh:
   file: bed_with_tube.geo        # 60 mm x 200 mm, tube of 12 mm at y = 35 mm
+  parameters: {cell_size: 0.005, tube_cell_size: 0.001}  # 1,556 cells: 5 d, 1 d on the tube
 walls:
   - patch: inlet                 # the distributor plate: particles rest on it
   - patch: walls
@@ -36,7 +38,7 @@ fill:
 restart:
   write: packed_bed.h5
 run:
-  end_time: 0.5
+  end_time: 0.15
 gas:                             # air, Table 1 of the paper
   boundaries:
     - {patch: inlet, type: velocity_inlet, velocity: [0.0, 1.2], temperature: 273}
@@ -48,10 +50,10 @@ coupling:
 tube:
   patch: tube
   centre: [0.030, 0.035]
-  statistics_start: 0.1          # s of the run phase
+  statistics_start: 0.05         # s of the run phase
 output:
-  particles_interval: 0.02
-  gas_interval: 0.02
+  particles_interval: 0.025
+  gas_interval: 0.025
 checkpoint:
-  interval: 0.25                 # s of simulated time; ember resume continues from the newest
+  interval: 0.05                 # s of simulated time; ember resume continues from the newest
   keep: 2

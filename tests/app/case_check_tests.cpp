@@ -114,8 +114,8 @@ TEST(CaseCheck, CommandLineExitCodes) {
   EXPECT_FALSE(fs::exists(out)) << "a bad case must stop before any work";
 }
 
-// `ember mesh`: the quick bed's mesh (3,408 Gmsh triangles, docs/mesh.md), its quality figures
-// and a .vtu.
+// `ember mesh`: the quick bed's mesh (1,556 Gmsh triangles with the quick case's cell sizes,
+// docs/mesh.md), its quality figures and a .vtu.
 TEST(CaseCheck, MeshCommandReportsAndWritesVtu) {
   const fs::path vtu = fs::temp_directory_path() / "ember_mesh_command.vtu";
   fs::remove(vtu);
@@ -123,7 +123,7 @@ TEST(CaseCheck, MeshCommandReportsAndWritesVtu) {
       run_ember("mesh " + (fs::path(EMBER_SOURCE_DIR) / "cases/quick/case.yaml").string() + " -o " +
                 vtu.string());
   EXPECT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("cells: 3408 (3408 triangles, 0 quadrilaterals, 0 other)"),
+  EXPECT_NE(r.output.find("cells: 1556 (1556 triangles, 0 quadrilaterals, 0 other)"),
             std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("non-orthogonality: max"), std::string::npos);
