@@ -105,7 +105,10 @@ void fsync_and_rename(const std::filesystem::path& tmp, const std::filesystem::p
   FdGuard dir(::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
   // Some file systems cannot fsync a folder (EINVAL): the rename is then as safe as they make it.
   if (dir.get() >= 0 && ::fsync(dir.get()) != 0 && errno != EINVAL) {
-    throw WriteError(path, errno, "syncing its folder after the rename");
+    const int error = errno;
+    throw WriteError(error, fmt::format("'{}' is written, but syncing its folder failed: {}; the "
+                                        "new file may not survive a power cut",
+                                        path.string(), write_failure_cause(error)));
   }
 }
 
@@ -141,6 +144,9 @@ WriteError::WriteError(const std::filesystem::path& path, int error_number, std:
                         path.string(), doing.empty() ? "" : fmt::format(" ({})", doing),
                         write_failure_cause(error_number), path.filename().string())),
       error_number_(error_number) {}
+
+WriteError::WriteError(int error_number, const std::string& message)
+    : Error(message), error_number_(error_number) {}
 
 std::filesystem::path atomic_temporary_path(const std::filesystem::path& path) {
   return path.parent_path() / fmt::format(".{}.tmp{}", path.filename().string(), ::getpid());

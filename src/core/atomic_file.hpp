@@ -27,6 +27,8 @@ namespace ember {
 class WriteError : public Error {
  public:
   WriteError(const std::filesystem::path& path, int error_number, std::string_view doing = "");
+  // Any other message about a refused write.
+  WriteError(int error_number, const std::string& message);
   [[nodiscard]] int error_number() const { return error_number_; }
 
  private:
