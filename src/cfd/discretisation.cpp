@@ -14,7 +14,7 @@ struct Decomposition {
   Vec3 k;
 };
 
-Decomposition over_relaxed(const mesh::Mesh& m, int f) {
+[[gnu::always_inline]] inline Decomposition over_relaxed(const mesh::Mesh& m, int f) {
   const Vec3& s = m.face_area_vectors[f];
   const Vec3& d = m.face_deltas[f];
   const double s2 = dot(s, s);
@@ -25,13 +25,14 @@ Decomposition over_relaxed(const mesh::Mesh& m, int f) {
 // The part of the owner-to-face vector along the face, t = d - (d . n) n: the normal
 // gradient of a boundary face is taken from the point x_f - (d . n) n on the face normal through
 // x_f, phi there = phi_P + grad phi_P . t (Moukalled et al. Sec. 8.6.3).
-Vec3 boundary_skew(const mesh::Mesh& m, int f) {
+[[gnu::always_inline]] inline Vec3 boundary_skew(const mesh::Mesh& m, int f) {
   const Vec3 n = m.face_area_vectors[f] * (1.0 / m.face_areas[f]);
   const Vec3& d = m.face_deltas[f];
   return d - n * dot(d, n);
 }
 
-Vec3 face_gradient(const mesh::Mesh& m, std::span<const Vec3> grad, int f) {
+[[gnu::always_inline]] inline Vec3 face_gradient(const mesh::Mesh& m, std::span<const Vec3> grad,
+                                                 int f) {
   const double w = m.face_weights[f];
   return grad[m.owner[f]] * w + grad[m.neighbour[f]] * (1.0 - w);
 }

@@ -13,7 +13,8 @@
 namespace ember::cfd {
 namespace {
 
-Vec3 interpolate_vector(const mesh::Mesh& m, std::span<const Vec3> v, int f) {
+[[gnu::always_inline]] inline Vec3 interpolate_vector(const mesh::Mesh& m, std::span<const Vec3> v,
+                                                      int f) {
   const double w = m.face_weights[f];
   return v[m.owner[f]] * w + v[m.neighbour[f]] * (1.0 - w);
 }
@@ -25,8 +26,10 @@ Vec3 interpolate_vector(const mesh::Mesh& m, std::span<const Vec3> v, int f) {
 // turns into first-order velocity errors. The correction (grad v)_f . (x_f - x_f') with the
 // interpolated gradient makes it exact for linear fields (Moukalled et al. Sec. 9.5; Ferziger &
 // Peric Sec. 9.7).
-Vec3 interpolate_corrected(const mesh::Mesh& m, std::span<const Vec3> v,
-                           const std::array<CellVectorField, 3>& grad, int dim, int f) {
+[[gnu::always_inline]] inline Vec3 interpolate_corrected(const mesh::Mesh& m,
+                                                         std::span<const Vec3> v,
+                                                         const std::array<CellVectorField, 3>& grad,
+                                                         int dim, int f) {
   const int p = m.owner[f];
   const int n = m.neighbour[f];
   const double w = m.face_weights[f];
