@@ -66,6 +66,19 @@ void orient_cell(const std::vector<Vec3>& points, std::span<int> nodes, const st
     const Vec3 d = points[b] - points[a];
     longest2 = std::max(longest2, dot(d, d));
   }
+  // Two nodes at one place (duplicate nodes a mesher did not merge) make an edge of no length:
+  // a face with no area and no normal, which the area test below misses when the other nodes
+  // span an area (found by tests/fuzz/fuzz_mesh_builder.cpp).
+  for (std::size_t k = 0; k < n; ++k) {
+    const int a = nodes[k];
+    const int b = nodes[(k + 1) % n];
+    const Vec3 d = points[b] - points[a];
+    if (dot(d, d) <= degenerate_area_ratio * degenerate_area_ratio * longest2) {
+      throw InputError(fmt::format(
+          "{}: degenerate cell at {}: nodes {} and {} are both at {} (duplicate nodes?)", src,
+          where(centre), a, b, where(points[a])));
+    }
+  }
   const double a2 = twice_signed_area(points, nodes);
   if (std::abs(a2) <= 2.0 * degenerate_area_ratio * longest2) {
     throw InputError(fmt::format("{}: degenerate cell at {}: zero area", src, where(centre)));

@@ -139,6 +139,25 @@ TEST(BuildMesh, DegenerateCellIsAnError) {
   }
 }
 
+// Found by tests/fuzz/fuzz_mesh_builder.cpp: a quadrilateral whose last two nodes are distinct
+// points at one position has a nonzero area but a face of zero length (no normal); build_mesh
+// returned it.
+TEST(BuildMesh, CoincidentNodesAreAnError) {
+  MeshInput input;
+  input.source = "duplicate.msh";
+  input.points = {Vec3{{0, 0, 0}}, Vec3{{1, 0, 0}}, Vec3{{1, 1, 0}}, Vec3{{1, 1, 0}}};
+  input.add_cell({0, 1, 2, 3});
+  input.boundary = {{"wall", {{0, 1}, {1, 2}, {2, 3}, {3, 0}}}};
+  try {
+    (void)build_mesh(std::move(input));
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    // The centre named is the mean of the four nodes.
+    EXPECT_THAT(e.what(), HasSubstr("duplicate.msh: degenerate cell at (0.75, 0.5): nodes 2 and 3 "
+                                    "are both at (1, 1)"));
+  }
+}
+
 TEST(BuildMesh, BowTieQuadrilateralIsAnError) {
   MeshInput input;
   input.source = "bowtie.msh";
