@@ -95,9 +95,10 @@ TEST(Poiseuille, VelocityErrorFallsAtSecondOrderOnTriangles) {
   EXPECT_NEAR(pressure_gradient, exact_gradient, 0.01 * std::abs(exact_gradient));
 }
 
-// Uniform void fraction and a linear sink S = -beta u in a channel with slip walls: u stays
-// uniform, and Eq. 19 reduces to -dp/dx - beta U = 0, so dp / L = beta U exactly (Darcy's law
-// in the form the drag coupling of Eq. 30 produces).
+// Uniform void fraction and a linear sink S = -beta u in a channel with slip walls: the inlet
+// velocity U is superficial (the gas enters from outside the porous region), so the gas moves at
+// u = U / alpha, uniform, and Eq. 19 reduces to -dp/dx - beta u = 0: dp / L = beta U / alpha
+// exactly (Darcy's law in the form the drag coupling of Eq. 30 produces).
 TEST(PorousFlow, LinearSinkGivesAnalyticPressureDrop) {
   const mesh::Mesh m = load("channel.geo", {{"cell_size", 0.02}});
   const double velocity = 0.5;
@@ -116,11 +117,18 @@ TEST(PorousFlow, LinearSinkGivesAnalyticPressureDrop) {
   // scaling by the field's variation) sits at round-off level and cannot serve as the criterion.
   for (int i = 0; i < 300; ++i) solver.iterate();
   const double gradient = -fitted_slope(m, solver.pressure());
-  const double expected = beta * velocity;
+  const double interstitial = velocity / 0.45;
+  const double expected = beta * interstitial;
   std::cout << std::setprecision(10) << "porous flow -dp/dx " << gradient << ", analytic "
             << expected << "\n";
   EXPECT_NEAR(gradient, expected, 0.01 * expected);
-  for (const Vec3& u : solver.velocity()) EXPECT_NEAR(u[0], velocity, 1e-3 * velocity);
+  // The cell velocities feel the jump from U outside to U / alpha inside at the inlet face; away
+  // from it (beyond a quarter of the channel) the gas moves at U / alpha.
+  const double length = m.bounding_box().max[0] - m.bounding_box().min[0];
+  for (int c = 0; c < m.n_cells(); ++c) {
+    if (m.cell_centres[c][0] - m.bounding_box().min[0] < 0.25 * length) continue;
+    EXPECT_NEAR(solver.velocity()[c][0], interstitial, 1e-3 * interstitial) << c;
+  }
 }
 
 // After every SIMPLEC iteration the face fluxes balance in every cell to the pressure solver's
@@ -159,12 +167,12 @@ TEST(MassConservation, ContinuityErrorIsAtSolverToleranceEveryIteration) {
 }
 
 // Transient mode with a void fraction that changes in time: alpha(t) uniform in space and
-// linear in t in a channel with slip walls and inlet velocity U. Eq. 18 reduces to alpha' +
-// alpha du/dx = 0, so u(x, t) = U - x alpha'(t) / alpha(t): linear in x, which the finite-volume
-// fluxes represent exactly, and implicit Euler differentiates a linear alpha(t) exactly. The
-// face fluxes must match alpha rho u(x_f) S_x at every step; the largest deviation measured is
-// 1.5e-6 of the inlet face flux (at the outlet corner, where the least-squares stencils of the
-// cells differ), so the bound is 1e-5.
+// linear in t in a channel with slip walls and superficial inlet velocity U (the inlet flux is
+// rho U S). Eq. 18 reduces to alpha' + d(alpha u)/dx = 0, so alpha u(x, t) = U - x alpha'(t):
+// linear in x, which the finite-volume fluxes represent exactly, and implicit Euler
+// differentiates a linear alpha(t) exactly. The face fluxes must match rho (U - x alpha') S_x at
+// every step, to 1e-5 of the inlet face flux (the least-squares stencils of the outlet corner
+// cells differ).
 TEST(TransientFlow, VoidFractionChangeDrivesTheAnalyticVelocity) {
   const mesh::Mesh m = mesh::make_rectangle_mesh(40, 4, 1.0, 0.1);
   const double inlet = 0.3, rho = 1.2, dt = 0.01, rate = -0.5;  // alpha' [1/s]
@@ -176,7 +184,7 @@ TEST(TransientFlow, VoidFractionChangeDrivesTheAnalyticVelocity) {
   settings.velocity_relaxation = 1.0;
   FlowSolver solver(m, {rho, 1.8e-5}, specs, settings);
   std::ranges::fill(solver.void_fraction(), 0.9);
-  for (auto& u : solver.velocity()) u = Vec3{{inlet, 0.0, 0.0}};
+  for (auto& u : solver.velocity()) u = Vec3{{inlet / 0.9, 0.0, 0.0}};
   solver.initialise_flux();
   double worst = 0.0;
   for (int step = 1; step <= 20; ++step) {
@@ -186,12 +194,12 @@ TEST(TransientFlow, VoidFractionChangeDrivesTheAnalyticVelocity) {
     for (int f = 0; f < m.n_faces(); ++f) {
       const Vec3& s = m.face_area_vectors[f];
       const double x = m.face_centres[f][0];
-      const double expected = rho * alpha * (inlet - x * rate / alpha) * s[0];
+      const double expected = rho * (inlet - x * rate) * s[0];
       worst = std::max(worst, std::abs(solver.mass_flux()[f] - expected));
     }
     EXPECT_LT(solver.continuity_error(), 1e-9) << "step " << step;
   }
-  const double face_flux = rho * 0.9 * inlet * 0.1 / 4;
+  const double face_flux = rho * inlet * 0.1 / 4;
   std::cout << "transient void fraction: largest face mass-flux error " << worst / face_flux
             << " of the inlet face flux\n";
   EXPECT_LT(worst / face_flux, 1e-5);
