@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 
@@ -16,6 +17,7 @@
 #include "app/mesh_report.hpp"
 #include "app/run_case.hpp"
 #include "config/schema.hpp"
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 
 namespace {
@@ -150,6 +152,9 @@ int run_cli(int argc, char** argv) {
   } catch (const RunError& e) {
     std::cerr << "run failed: " << e.what() << "\n";
     return 3;
+  } catch (const WriteError& e) {  // before the run phase (its own are RunErrors)
+    std::cerr << "run failed: " << e.what() << "\n";
+    return 3;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 1;
@@ -160,6 +165,9 @@ int run_cli(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A file size limit (ulimit -f) then fails the write with EFBIG, which names the file, instead
+  // of killing the process.
+  std::signal(SIGXFSZ, SIG_IGN);
   try {
     return run_cli(argc, argv);
   } catch (...) {

@@ -442,72 +442,82 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
   if (const auto problem = particle_problem(solver, box, c.run.max_speed)) fail(*problem);
   last_good = capture();
   int exit_code = 0;
-  for (std::int64_t k = state.run_step + n; k <= until_step; k += n) {
-    try {
-      if (gas) {
-        gas->step();
-      } else {
-        solver.step();
-      }
-    } catch (const RunError& e) {
-      clear_progress();
-      const std::string what = e.what();
-      const bool linear_solver = what.find("did not converge") != std::string::npos;
-      fail(fmt::format("{} (at t = {:.6g} s, step {}){}", what, solver.time(), solver.step_count(),
-                       linear_solver ? "; likely causes: a tolerance the solver cannot reach "
-                                       "(gas.pressure_tolerance, gas.momentum_tolerance), or a gas "
-                                       "state already diverging (see the last gas snapshot)"
-                                     : ""));
-    }
-    state.run_step = k;
-    Stopwatch output_clock;
-    snapshots.maybe_write(solver.time(), dt);
-    output_seconds += output_clock.seconds();
-    const Request request = control.poll(reached(k, control_files_every));
-    const bool scheduled = reached(k, checkpoint_every);
-    const bool last = k == until_step;
-    const bool checkpoint = scheduled || last || request != Request::none;
-    if (checkpoint || reached(k, health_every)) {
-      std::optional<std::string> problem = particle_problem(solver, box, c.run.max_speed);
-      if (!problem && gas) problem = gas_problem(gas->solver());
-      if (problem) {
+  // A write that fails (full disk, file size limit, I/O error) stops the run like any failure.
+  try {
+    for (std::int64_t k = state.run_step + n; k <= until_step; k += n) {
+      try {
+        if (gas) {
+          gas->step();
+        } else {
+          solver.step();
+        }
+      } catch (const RunError& e) {
         clear_progress();
-        fail(*problem);
+        const std::string what = e.what();
+        const bool linear_solver = what.find("did not converge") != std::string::npos;
+        fail(fmt::format(
+            "{} (at t = {:.6g} s, step {}){}", what, solver.time(), solver.step_count(),
+            linear_solver ? "; likely causes: a tolerance the solver cannot reach "
+                            "(gas.pressure_tolerance, gas.momentum_tolerance), or a gas "
+                            "state already diverging (see the last gas snapshot)"
+                          : ""));
       }
-      if (checkpoint || reached(k, good_state_every)) last_good = capture();
-    }
-    if (checkpoint) {
-      output_clock.restart();
-      const fs::path path = save(*last_good);
+      state.run_step = k;
+      Stopwatch output_clock;
+      snapshots.maybe_write(solver.time(), dt);
       output_seconds += output_clock.seconds();
-      if (gas) gas->write_profile();
-      // The lists are rebuilt at the next step, as a run resumed from this checkpoint does.
-      solver.particles_changed();
-      if (request != Request::none) {
-        clear_progress();
-        log->info("{}: checkpoint {} at t = {:.6g} s (step {})",
-                  request == Request::stop ? "stop requested" : "save-state requested",
-                  path.string(), solver.time(), solver.step_count());
+      const Request request = control.poll(reached(k, control_files_every));
+      const bool scheduled = reached(k, checkpoint_every);
+      const bool last = k == until_step;
+      const bool checkpoint = scheduled || last || request != Request::none;
+      if (checkpoint || reached(k, health_every)) {
+        std::optional<std::string> problem = particle_problem(solver, box, c.run.max_speed);
+        if (!problem && gas) problem = gas_problem(gas->solver());
+        if (problem) {
+          clear_progress();
+          fail(*problem);
+        }
+        if (checkpoint || reached(k, good_state_every)) last_good = capture();
       }
-      if ((request == Request::stop && k < steps) || (last && until_step < steps)) {
-        clear_progress();
-        log->info(
-            "stopped at t = {:.6g} s (step {}, run phase {:.6g} of {:g} s); go on with "
-            "`ember resume {}` (exit code {})",
-            solver.time(), solver.step_count(), static_cast<double>(k) * dt, c.run.end_time,
-            out.string(), exit_stopped);
-        exit_code = exit_stopped;
-        break;
+      if (checkpoint) {
+        output_clock.restart();
+        const fs::path path = save(*last_good);
+        output_seconds += output_clock.seconds();
+        if (gas) gas->write_profile();
+        // The lists are rebuilt at the next step, as a run resumed from this checkpoint does.
+        solver.particles_changed();
+        if (request != Request::none) {
+          clear_progress();
+          log->info("{}: checkpoint {} at t = {:.6g} s (step {})",
+                    request == Request::stop ? "stop requested" : "save-state requested",
+                    path.string(), solver.time(), solver.step_count());
+        }
+        if ((request == Request::stop && k < steps) || (last && until_step < steps)) {
+          clear_progress();
+          log->info(
+              "stopped at t = {:.6g} s (step {}, run phase {:.6g} of {:g} s); go on with "
+              "`ember resume {}` (exit code {})",
+              solver.time(), solver.step_count(), static_cast<double>(k) * dt, c.run.end_time,
+              out.string(), exit_stopped);
+          exit_code = exit_stopped;
+          break;
+        }
       }
+      if (reached(k, log_every)) {
+        clear_progress();
+        log->info("t = {:.4f} s ({:.0f}%), {} contacts, {} wall contacts", solver.time(),
+                  100.0 * static_cast<double>(k) / static_cast<double>(steps),
+                  solver.statistics().particle_contacts, solver.statistics().wall_contacts);
+        if (gas) log->info("{}", gas->log_line());
+      }
+      progress(k);
     }
-    if (reached(k, log_every)) {
-      clear_progress();
-      log->info("t = {:.4f} s ({:.0f}%), {} contacts, {} wall contacts", solver.time(),
-                100.0 * static_cast<double>(k) / static_cast<double>(steps),
-                solver.statistics().particle_contacts, solver.statistics().wall_contacts);
-      if (gas) log->info("{}", gas->log_line());
-    }
-    progress(k);
+  } catch (const WriteError& e) {
+    clear_progress();
+    fail(
+        fmt::format("{} (at t = {:.6g} s, step {}); likely causes: a full disk or quota, or a "
+                    "file size limit (ulimit -f)",
+                    e.what(), solver.time(), solver.step_count()));
   }
   clear_progress();
   const bool stopped = exit_code == exit_stopped;

@@ -519,6 +519,36 @@ TEST(RunControl, GasSolverFailureStopsTheRun) {
   EXPECT_EQ(io::read_checkpoint(checkpoints.front()).restart.extras.real.count("gas/p"), 1U);
 }
 
+// A write the file system refuses (here a file size limit: EFBIG, the path a full disk takes
+// too) stops the run with exit code 3 and a message naming the file and the cause: before the
+// run phase (sh counts ulimit -f in 512-byte blocks: a 100 KB limit stops the first particle
+// snapshot, 237 KB), and in it (a 300 KB limit lets the snapshots through and stops a checkpoint,
+// 358 KB once the bed has settled, whose last good state then cannot be written either, which the
+// message says).
+TEST(RunControl, RefusedWriteStopsTheRun) {
+  const fs::path dir = test_folder();
+  write_bed(dir / "bed.h5", 2100);
+  const fs::path c = write_case(dir, "full", 0.02,
+                                "output: {particles_interval: 0.002}\n"
+                                "checkpoint: {interval: 0.001, keep: 1}\n");
+  const Result before =
+      ember("run " + c.string() + " -o " + (dir / "before").string(), "ulimit -f 200;");
+  EXPECT_EQ(before.code, 3) << before.output;
+  EXPECT_NE(before.output.find("particles_000000.vtp': file too large (EFBIG)"), std::string::npos)
+      << before.output;
+  const Result during =
+      ember("run " + c.string() + " -o " + (dir / "during").string(), "ulimit -f 600;");
+  EXPECT_EQ(during.code, 3) << during.output;
+  EXPECT_NE(during.output.find(".h5': file too large (EFBIG)"), std::string::npos) << during.output;
+  EXPECT_NE(during.output.find("likely causes: a full disk"), std::string::npos) << during.output;
+  EXPECT_NE(during.output.find("the last good state could not be written"), std::string::npos)
+      << during.output;
+  // The checkpoint before the refused one is whole and loads.
+  const auto left = io::list_checkpoints(dir / "during");
+  ASSERT_EQ(left.size(), 1U);
+  EXPECT_GT(io::read_checkpoint(left.front()).restart.particles.size(), 0U);
+}
+
 TEST(RunControl, NonFiniteStateStopsTheRun) {
   const fs::path dir = test_folder();
   write_bed(dir / "bed.h5", 20, [](dem::ParticleStore2& p, std::size_t i) {
