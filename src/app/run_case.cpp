@@ -484,8 +484,10 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
         const fs::path path = save(*last_good);
         output_seconds += output_clock.seconds();
         if (gas) gas->write_profile();
-        // The lists are rebuilt at the next step, as a run resumed from this checkpoint does.
+        // The lists are rebuilt at the next step, and the gas's solvers start afresh, as a run
+        // resumed from this checkpoint does.
         solver.particles_changed();
+        if (gas) gas->solver().flow().restart_solvers();
         if (request != Request::none) {
           clear_progress();
           log->info("{}: checkpoint {} at t = {:.6g} s (step {})",

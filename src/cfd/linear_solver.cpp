@@ -175,6 +175,8 @@ class LaggedCholeskyCg final : public LinearSolver {
     return {iterations, r_norm / b_norm};
   }
 
+  void restart() override { stale_ = true; }
+
  private:
   static constexpr int kRefreshIterations = 3;
   static constexpr int kMaxLaggedIterations = 8;

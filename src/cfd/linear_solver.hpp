@@ -42,6 +42,9 @@ class LinearSolver {
   // reached if it does not converge (or the preconditioner cannot be built).
   virtual SolveReport solve(const SparseMatrix& a, const Vector& b, Vector& x,
                             std::string_view what) = 0;
+  // Forget what earlier solves left behind (cg_lagged_cholesky's factors), so that a run that
+  // saves a checkpoint and a run resumed from it take the same path from there.
+  virtual void restart() {}
 };
 
 // InputError listing linear_solver_names() for an unknown type.

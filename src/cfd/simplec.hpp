@@ -126,6 +126,12 @@ class FlowSolver {
   // A resumed run: the mass flux saved with the fields (instead of initialise_flux(), which
   // would recompute it); the void fraction now is the one of the last step.
   void restore_flux(const FaceScalarField& flux);
+  // The linear solvers forget their lagged state (LinearSolver::restart): a run calls it when it
+  // saves a checkpoint, as a run resumed from that checkpoint starts afresh.
+  void restart_solvers() {
+    momentum_solver_->restart();
+    pressure_solver_->restart();
+  }
 
   // sum_c |sum_f F_f + V d(alpha rho)/dt| / (sum_f |F_f| + sum_c |V d(alpha rho)/dt|): the
   // mass imbalance after the last iteration relative to the mass flowing through the faces and

@@ -107,7 +107,7 @@ struct GasConfig {
   std::string turbulence;             // registry name: k_epsilon | laminar
   std::string convection;             // registry name: linear_upwind | upwind | central
   std::string energy_convection;      // the same, for the energy equation
-  std::int64_t outer_iterations = 2;  // SIMPLEC iterations per time step
+  std::int64_t outer_iterations = 1;  // SIMPLEC iterations per time step
   double velocity_relaxation = 1.0;
   double momentum_tolerance = 1e-8;  // relative residual of the linear solvers
   double pressure_tolerance = 1e-8;

@@ -417,9 +417,10 @@ std::vector<KeySpec> build_case_schema() {
       {.path = "gas.outer_iterations",
        .type = K::integer,
        .presence = P::defaulted,
-       .description = "SIMPLEC iterations (with k-epsilon) per gas time step [-]",
+       .description = "SIMPLEC iterations (each with k-epsilon) per gas time step; 1 is "
+                      "pimpleFoam's one outer corrector, enough at the paper's Courant numbers [-]",
        .range = at_least(1),
-       .default_value = std::int64_t{2},
+       .default_value = std::int64_t{1},
        .bind = member(&CaseConfig::gas, &GasConfig::outer_iterations)},
       {.path = "gas.velocity_relaxation",
        .type = K::number,
