@@ -55,6 +55,7 @@ speed=1.2
 mkdir -p "$work"
 load=$(cut -d' ' -f1 /proc/loadavg)
 echo "load average at start: $load on $(nproc) cores"
+echo "OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive} (ember threads; OpenFOAM ranks yield when idle to match)"
 
 # Debian's OpenFOAM: the binaries are on PATH; they only need to find their etc folder. (Its
 # etc/bashrc expects a source tree's bin/ and prints errors, so it is not sourced.)
@@ -62,7 +63,13 @@ export WM_PROJECT_DIR=${WM_PROJECT_DIR:-/usr/share/openfoam}
 command -v pimpleFoam >/dev/null || { echo "openfoam_cfd.sh: pimpleFoam not found; run bench/install-peers.sh" >&2; exit 1; }
 command -v gmsh >/dev/null || { echo "openfoam_cfd.sh: gmsh not found" >&2; exit 1; }
 export OMP_NUM_THREADS=1
-mpirun=(mpirun --bind-to none)  # unpinned, like ember's OpenMP threads
+# Waiting threads and ranks sleep instead of spinning, in both codes: on a machine shared with
+# other jobs a spinning waiter holds the core its partner needs (ember's 2-thread step went from
+# 8 ms to 300-500 ms at a load average of 4 with OpenMP's default active wait). Override with
+# OMP_WAIT_POLICY=active in the environment on an idle machine.
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
+yield_when_idle=$([ "$OMP_WAIT_POLICY" = passive ] && echo 1 || echo 0)
+mpirun=(mpirun --bind-to none --mca mpi_yield_when_idle "$yield_when_idle")  # unpinned, like ember's threads
 [ "$(id -u)" -eq 0 ] && mpirun+=(--allow-run-as-root)
 
 # glibc's allocator tuned for OpenFOAM's many short-lived large fields: no trimming, a large top
