@@ -54,13 +54,36 @@ void LinearSystem::multiply(const mesh::Mesh& m, std::span<const double> x,
 
 double LinearSystem::normalised_residual(const mesh::Mesh& m, std::span<const double> x) const {
   const int n = m.n_cells();
-  // A xbar for the uniform field xbar is xbar times the row sums (diagonal plus off-diagonal
-  // coefficients of the row).
+  const int ni = m.n_internal_faces();
+  // One gather per row gives both A x and the row sum (diagonal plus off-diagonal
+  // coefficients): A xbar for the uniform field xbar is xbar times the row sum.
   thread_local std::vector<double> ax, row_sum;
   ax.resize(n);
-  row_sum.assign(diag.begin(), diag.end());
-  multiply(m, x, ax);
-  detail::gather_internal_sides(m, upper, lower, row_sum);
+  row_sum.resize(n);
+  const int* offsets = m.cell_face_offsets.data();
+  const int* faces = m.cell_faces.data();
+  const int* owner = m.owner.data();
+  const int* neighbour = m.neighbour.data();
+  const double* up = upper.data();
+  const double* low = lower.data();
+  double* ax_out = ax.data();
+  double* sum_out = row_sum.data();
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < n; ++c) {
+    double product = diag[c] * x[c];
+    double sum = diag[c];
+    for (int k = offsets[c]; k < offsets[c + 1]; ++k) {
+      const int f = faces[k];
+      if (f >= ni) continue;
+      const int side = owner[f] != c;  // by index, not by branch (face_gather.hpp)
+      const double coefficient[2] = {up[f], low[f]};
+      const int other[2] = {neighbour[f], owner[f]};
+      product += coefficient[side] * x[other[side]];
+      sum += coefficient[side];
+    }
+    ax_out[c] = product;
+    sum_out[c] = sum;
+  }
   const double xbar = std::accumulate(x.begin(), x.end(), 0.0) / n;
   double residual = 0.0;
   double norm = 0.0;
