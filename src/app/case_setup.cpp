@@ -56,10 +56,10 @@ void prepare_gas(CaseSetup& s, const std::string& where) {
   gas.flow.velocity_relaxation = g.velocity_relaxation;
   gas.flow.momentum_solver = {"bicgstab_diagonal", g.momentum_tolerance, 1000};
   gas.flow.pressure_solver = {"cg_lagged_cholesky", g.pressure_tolerance, 4000};
-  gas.turbulence_settings.solver = {"bicgstab_ilu", g.momentum_tolerance, 1000};
+  gas.turbulence_settings.solver = {"bicgstab_diagonal", g.momentum_tolerance, 1000};
   gas.turbulence_settings.relaxation = 1.0;  // transient: the time term bounds the update
   gas.energy_settings = {
-      g.energy_convection, {"bicgstab_ilu", g.momentum_tolerance, 1000}, 1.0, "energy"};
+      g.energy_convection, {"bicgstab_diagonal", g.momentum_tolerance, 1000}, 1.0, "energy"};
 
   for (const std::string& patch : s.mesh.patch_names()) {
     const auto it = std::find_if(g.boundaries.begin(), g.boundaries.end(),
