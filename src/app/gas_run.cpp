@@ -33,6 +33,10 @@ std::int64_t integer_of(const io::RestartExtras& e, const std::string& name) {
   return it->second.front();
 }
 
+const char* const residuals_header =
+    "time,continuity_error,momentum_residual,pressure_residual,momentum_iterations,"
+    "pressure_iterations";
+
 std::string probes_header() {
   std::string h = "time,bed_temperature";
   for (const double a : probe_angles) {
@@ -70,7 +74,10 @@ GasRun::GasRun(const CaseSetup& setup, dem::DemSolver& dem, const fs::path& outp
                      fields.push_back({"epsilon", &turb.epsilon()});
                    }
                    io::write_mesh_vtu(file, setup_.mesh, fields, t);
-                 }) {
+                 }),
+      residuals_(resume_from
+                     ? io::CsvSeries::resume(output / "gas_residuals.csv", residuals_header, time)
+                     : io::CsvSeries(output / "gas_residuals.csv", residuals_header)) {
   const auto& c = setup.config;
   if (c.tube) {
     tube_.emplace(solver_, c.tube->patch, c.tube->centre, static_cast<int>(c.tube->bins),
@@ -129,6 +136,11 @@ void GasRun::sample() {
 void GasRun::step() {
   solver_.step();
   const Stopwatch clock;
+  // The log of every gas step: continuity error and residuals of its last SIMPLEC iteration.
+  const cfd::FlowIterationReport& r = solver_.flow().last_report();
+  residuals_.append(fmt::format("{:.9g},{:.3e},{:.3e},{:.3e},{},{}", solver_.time(),
+                                r.continuity_error, r.momentum_residual, r.pressure_residual,
+                                r.momentum_iterations, r.pressure_iterations));
   sample();
   snapshots_.maybe_write(solver_.time(), solver_.time_step());
   output_seconds_ += clock.seconds();

@@ -52,6 +52,7 @@ class GasRun {
   std::optional<coupling::TubeStatistics> tube_;
   std::optional<io::CsvSeries> probes_;
   SnapshotSeries snapshots_;
+  io::CsvSeries residuals_;  // gas_residuals.csv: one row per gas step
   double next_probe_ = 0;
   std::optional<coupling::TubeSample> last_;
   double output_seconds_ = 0;  // tube statistics, probes.csv and gas snapshots [s]
