@@ -122,8 +122,7 @@ void GasRun::sample() {
   if (t + 0.5 * solver_.time_step() >= next_probe_) {
     std::string row = fmt::format("{:.9g},{:.6g}", t, last_->bed_temperature);
     for (const double a : probe_angles) {
-      const auto b = static_cast<std::size_t>(
-          std::min<double>(tube_->bins().bins() - 1, a / (360.0 / tube_->bins().bins())));
+      const auto b = static_cast<std::size_t>(tube_->bins().bin_of_angle(a));
       row += fmt::format(",{:.6g},{:.6g},{:.6g}", last_->solids_fraction[b], last_->h_gas[b],
                          last_->h_particle[b]);
     }

@@ -31,8 +31,8 @@ double TubeBins::angle_of(const Vec2& p) const {
   return a >= 360.0 ? 0.0 : a;
 }
 
-int TubeBins::bin_of(const Vec2& p) const {
-  return std::min(bins_ - 1, static_cast<int>(angle_of(p) / (360.0 / bins_)));
+int TubeBins::bin_of_angle(double degrees) const {
+  return std::min(bins_ - 1, static_cast<int>(degrees / (360.0 / bins_)));
 }
 
 std::vector<double> TubeBins::particle_tube_h(const dem::WallSet& walls, unsigned tube_wall,

@@ -22,7 +22,9 @@ class TubeBins {
 
   // Angle from the top, clockwise, in [0, 360) degrees.
   [[nodiscard]] double angle_of(const Vec2& p) const;
-  [[nodiscard]] int bin_of(const Vec2& p) const;
+  [[nodiscard]] int bin_of(const Vec2& p) const { return bin_of_angle(angle_of(p)); }
+  // The bin holding an angle in [0, 360) degrees (a probe's).
+  [[nodiscard]] int bin_of_angle(double degrees) const;
   [[nodiscard]] int bins() const { return bins_; }
   [[nodiscard]] double bin_centre(int b) const { return (b + 0.5) * 360.0 / bins_; }
   // Tube surface per bin [m^2]: the faces' lengths times the depth.
