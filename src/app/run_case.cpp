@@ -67,7 +67,7 @@ std::shared_ptr<spdlog::logger> make_logger(const fs::path& folder, bool append)
   return log;
 }
 
-// A stop request while the bed is being filled: there is no checkpoint of a fill.
+// A stop request while the bed is being filled, after its checkpoint.
 struct StopWhileFilling {};
 
 // The first line where two texts differ, for the mismatch message.
@@ -212,6 +212,9 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
     ck = io::read_checkpoint(options.restart);
     check_checkpoint_matches(*ck, c, options.restart);
   }
+  // A checkpoint written while filling resumes the fill; any other, the run phase.
+  const bool resume_fill = resuming && ck->state.filling;
+  const bool resume_run = resuming && !resume_fill;
   prepare_output_folder(options, resuming);
   const fs::path& out = options.output;
   auto log = make_logger(out, resuming);
@@ -262,9 +265,14 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
         fs::remove(p);
       }
     }
-    log->info("resumed from {}: t = {:.6g} s, step {}, run phase at {:.6g} s of {:g} s",
-              options.restart.string(), r.info.time, r.info.step,
-              static_cast<double>(state.run_step) * dt, c.run.end_time);
+    if (resume_fill) {
+      log->info("resumed from {}: t = {:.6g} s, step {}, filling (settling for {:.6g} s)",
+                options.restart.string(), r.info.time, r.info.step, state.settle_time);
+    } else {
+      log->info("resumed from {}: t = {:.6g} s, step {}, run phase at {:.6g} s of {:g} s",
+                options.restart.string(), r.info.time, r.info.step,
+                static_cast<double>(state.run_step) * dt, c.run.end_time);
+    }
   } else {
     InitialState init = initial_state(setup);
     log->info("{} particles {}", init.particles.size(),
@@ -275,54 +283,6 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
   }
   dem::DemSolver& solver = *solver_slot;
   SnapshotSeries& snapshots = *snapshot_slot;
-
-  if (c.fill && !resuming) {
-    double last_log = -1;
-    dem::SettleResult result;
-    try {
-      result = dem::settle(solver, c.fill->settle_kinetic_energy, c.fill->max_time, 100,
-                           [&](const dem::SettleResult& r) {
-                             snapshots.maybe_write(solver.time(), dt);
-                             const Request q = control.poll(true);
-                             if (q == Request::stop) throw StopWhileFilling{};
-                             if (q == Request::save_state) {
-                               log->info(
-                                   "save-state request ignored while filling: checkpoints "
-                                   "begin once the bed is ready");
-                             }
-                             if (r.time - last_log >= 0.05) {
-                               log->info(
-                                   "settling: t = {:.3f} s, mean kinetic energy {:.3e} J per "
-                                   "particle",
-                                   r.time, r.mean_kinetic_energy);
-                               last_log = r.time;
-                             }
-                           });
-    } catch (const StopWhileFilling&) {
-      log->info(
-          "stopped while filling (t = {:.4f} s, step {}): no checkpoint is written before the bed "
-          "is ready; run the case again to start over",
-          solver.time(), solver.step_count());
-      return exit_stopped;
-    }
-    if (!result.settled) {
-      throw RunError(fmt::format(
-          "fill: the bed did not settle within fill.max_time = {} s: mean kinetic energy "
-          "{:.3e} J per particle is above fill.settle_kinetic_energy = {:.3e} J; raise "
-          "fill.max_time or the threshold",
-          c.fill->max_time, result.mean_kinetic_energy, c.fill->settle_kinetic_energy));
-    }
-    state.settle_time = result.time;
-    state.settle_mean_kinetic_energy = result.mean_kinetic_energy;
-    log->info("settled after {:.3f} s ({} steps): mean kinetic energy {:.3e} J per particle",
-              result.time, result.steps, result.mean_kinetic_energy);
-  }
-  if (!c.restart.write.empty() && !resuming) {
-    io::RestartInfo info{solver.time(), solver.step_count(), c.name, config::resolved_yaml(c)};
-    io::write_restart(out / c.restart.write, solver.particles(), info, io::resume_extras(solver));
-    log->info("packed bed written to {}", (out / c.restart.write).string());
-  }
-  if (!resuming) state.run_start_time = solver.time();
 
   // The run phase, resumable from any checkpoint. With gas, the loop takes gas steps of n DEM
   // steps; every count below is in DEM steps and a multiple of n.
@@ -343,26 +303,6 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
   };
   const mesh::BoundingBox& box = setup.mesh.bounding_box();
   std::optional<GasRun> gas;
-  if (c.gas) {
-    try {
-      gas.emplace(setup, solver, out, state.run_start_time,
-                  resuming ? &ck->restart.extras : nullptr, solver.time());
-    } catch (const InputError& e) {
-      if (!resuming) throw;
-      throw InputError(fmt::format("{}: {}", options.restart.string(), e.what()));
-    }
-    log->info("gas: {} cells, step {:g} s ({} DEM steps), {} outer iterations, turbulence {}",
-              setup.mesh.n_cells(), gas->solver().time_step(), n, c.gas->outer_iterations,
-              c.gas->turbulence);
-  }
-  if (resuming && state.run_step >= until_step) {
-    throw InputError(fmt::format(
-        "{}: the checkpoint is at {:.6g} s of the run phase, {}: nothing to resume",
-        options.restart.string(), static_cast<double>(state.run_step) * dt,
-        until_step == steps ? fmt::format("the end (run.end_time = {:g} s)", c.run.end_time)
-                            : fmt::format("past --until {:g} s", options.until)));
-  }
-
   const auto capture = [&]() {
     state.snapshot_count = snapshots.count();
     state.next_snapshot_time = snapshots.next();
@@ -381,6 +321,100 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
     last_checkpoint_step = s.info.step;
     return path;
   };
+  if (c.fill && !resume_run) {
+    double last_log = -1;
+    dem::SettleResult result;
+    std::optional<dem::SettleResult> so_far;
+    if (resume_fill) {
+      so_far = dem::SettleResult{false,
+                                 state.settle_time,
+                                 state.settle_mean_kinetic_energy,
+                                 state.settle_steps,
+                                 state.settle_start_time,
+                                 state.settle_peak_kinetic_energy};
+    }
+    constexpr std::int64_t settle_check_every = 100;
+    try {
+      result = dem::settle(
+          solver, c.fill->settle_kinetic_energy, c.fill->max_time, settle_check_every,
+          [&](const dem::SettleResult& r) {
+            snapshots.maybe_write(solver.time(), dt);
+            const Request q = control.poll(true);
+            const std::int64_t k = solver.step_count();
+            const bool scheduled =
+                checkpoint_every > 0 &&
+                k / checkpoint_every != (k - settle_check_every) / checkpoint_every;
+            if (q != Request::none || scheduled) {
+              // A checkpoint of the fill: resumed, the settling goes on from this check.
+              state.filling = true;
+              state.settle_time = r.time;
+              state.settle_mean_kinetic_energy = r.mean_kinetic_energy;
+              state.settle_steps = r.steps;
+              state.settle_start_time = r.start_time;
+              state.settle_peak_kinetic_energy = r.peak_kinetic_energy;
+              const fs::path path = save(capture());
+              state.filling = false;
+              solver.particles_changed();  // as a run resumed from it rebuilds its lists
+              if (q != Request::none) {
+                log->info("{} while filling: checkpoint {} at t = {:.6g} s (step {})",
+                          q == Request::stop ? "stop requested" : "save-state requested",
+                          path.string(), solver.time(), k);
+              }
+              if (q == Request::stop) throw StopWhileFilling{};
+            }
+            if (r.time - last_log >= 0.05) {
+              log->info("settling: t = {:.3f} s, mean kinetic energy {:.3e} J per particle", r.time,
+                        r.mean_kinetic_energy);
+              last_log = r.time;
+            }
+          },
+          so_far ? &*so_far : nullptr);
+    } catch (const StopWhileFilling&) {
+      log->info(
+          "stopped while filling at t = {:.6g} s (step {}); go on with `ember resume {}` (exit "
+          "code {})",
+          solver.time(), solver.step_count(), out.string(), exit_stopped);
+      return exit_stopped;
+    }
+    if (!result.settled) {
+      throw RunError(fmt::format(
+          "fill: the bed did not settle within fill.max_time = {} s: mean kinetic energy "
+          "{:.3e} J per particle is above fill.settle_kinetic_energy = {:.3e} J; raise "
+          "fill.max_time or the threshold",
+          c.fill->max_time, result.mean_kinetic_energy, c.fill->settle_kinetic_energy));
+    }
+    state.settle_time = result.time;
+    state.settle_mean_kinetic_energy = result.mean_kinetic_energy;
+    log->info("settled after {:.3f} s ({} steps): mean kinetic energy {:.3e} J per particle",
+              result.time, result.steps, result.mean_kinetic_energy);
+  }
+  if (!c.restart.write.empty() && !resume_run) {
+    io::RestartInfo info{solver.time(), solver.step_count(), c.name, config::resolved_yaml(c)};
+    io::write_restart(out / c.restart.write, solver.particles(), info, io::resume_extras(solver));
+    log->info("packed bed written to {}", (out / c.restart.write).string());
+  }
+  if (!resume_run) state.run_start_time = solver.time();
+
+  if (c.gas) {
+    try {
+      gas.emplace(setup, solver, out, state.run_start_time,
+                  resume_run ? &ck->restart.extras : nullptr, solver.time());
+    } catch (const InputError& e) {
+      if (!resuming) throw;
+      throw InputError(fmt::format("{}: {}", options.restart.string(), e.what()));
+    }
+    log->info("gas: {} cells, step {:g} s ({} DEM steps), {} outer iterations, turbulence {}",
+              setup.mesh.n_cells(), gas->solver().time_step(), n, c.gas->outer_iterations,
+              c.gas->turbulence);
+  }
+  if (resume_run && state.run_step >= until_step) {
+    throw InputError(fmt::format(
+        "{}: the checkpoint is at {:.6g} s of the run phase, {}: nothing to resume",
+        options.restart.string(), static_cast<double>(state.run_step) * dt,
+        until_step == steps ? fmt::format("the end (run.end_time = {:g} s)", c.run.end_time)
+                            : fmt::format("past --until {:g} s", options.until)));
+  }
+
   // A failed run: its last good state becomes the newest checkpoint, and the message says so.
   std::optional<SavedState> last_good;
   const auto fail = [&](const std::string& what) {

@@ -94,25 +94,31 @@ void insert_random(ParticleStore2& particles, std::int64_t count, const Particle
 }
 
 SettleResult settle(DemSolver& solver, double threshold, double max_time, std::int64_t check_every,
-                    const std::function<void(const SettleResult&)>& progress) {
-  SettleResult result;
-  const double start = solver.time();
+                    const std::function<void(const SettleResult&)>& progress,
+                    const SettleResult* so_far) {
   const auto n = static_cast<double>(std::max<std::size_t>(1, solver.particles().size()));
-  // "Falls below": freshly inserted particles start at rest, so the energy must first have
-  // risen above the threshold (the fall) before its drop counts as settled.
-  double peak = solver.kinetic_energy() / n;
+  SettleResult result;
+  if (so_far) {
+    result = *so_far;
+    // Stopped at the check that ended the settling: nothing is left to do.
+    if (result.settled || result.time >= max_time) return result;
+  } else {
+    result.start_time = solver.time();
+    // "Falls below": freshly inserted particles start at rest, so the energy must first have
+    // risen above the threshold (the fall) before its drop counts as settled.
+    result.peak_kinetic_energy = solver.kinetic_energy() / n;
+  }
   while (true) {
     solver.advance(check_every);
     result.steps += check_every;
-    result.time = solver.time() - start;
+    result.time = solver.time() - result.start_time;
     result.mean_kinetic_energy = solver.kinetic_energy() / n;
-    if (progress) progress(result);
-    peak = std::max(peak, result.mean_kinetic_energy);
-    if (result.mean_kinetic_energy < threshold && peak >= threshold) {
+    result.peak_kinetic_energy = std::max(result.peak_kinetic_energy, result.mean_kinetic_energy);
+    if (result.mean_kinetic_energy < threshold && result.peak_kinetic_energy >= threshold) {
       result.settled = true;
-      return result;
     }
-    if (result.time >= max_time) return result;
+    if (progress) progress(result);
+    if (result.settled || result.time >= max_time) return result;
   }
 }
 

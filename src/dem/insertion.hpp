@@ -41,13 +41,18 @@ struct SettleResult {
   double time = 0;                 // simulated settling time [s]
   double mean_kinetic_energy = 0;  // per particle, at the end [J]
   std::int64_t steps = 0;
+  double start_time = 0;           // solver time when the settling began [s]
+  double peak_kinetic_energy = 0;  // largest mean kinetic energy per particle so far [J]
 };
 
 // Steps `solver` until the mean kinetic energy per particle falls below `threshold` (having been
 // above it: the particles must first fall), checking
 // every `check_every` steps, or until `max_time` has passed. `progress` is called at each check.
+// `so_far`, when given, is the progress of a settling stopped at a check (a checkpoint written
+// while filling): it goes on from there as if it had not stopped.
 SettleResult settle(DemSolver& solver, double threshold, double max_time,
                     std::int64_t check_every = 200,
-                    const std::function<void(const SettleResult&)>& progress = {});
+                    const std::function<void(const SettleResult&)>& progress = {},
+                    const SettleResult* so_far = nullptr);
 
 }  // namespace ember::dem

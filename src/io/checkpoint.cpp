@@ -50,6 +50,10 @@ void write_checkpoint(const std::filesystem::path& path, const dem::ParticleStor
   extras.real["run_control/next_snapshot_time"] = {s.next_snapshot_time};
   extras.real["run_control/settle_time"] = {s.settle_time};
   extras.real["run_control/settle_mean_kinetic_energy"] = {s.settle_mean_kinetic_energy};
+  extras.integer["run_control/filling"] = {s.filling ? 1 : 0};
+  extras.integer["run_control/settle_steps"] = {s.settle_steps};
+  extras.real["run_control/settle_start_time"] = {s.settle_start_time};
+  extras.real["run_control/settle_peak_kinetic_energy"] = {s.settle_peak_kinetic_energy};
   write_restart(path, particles, info, extras);
 }
 
@@ -88,6 +92,14 @@ CheckpointData read_checkpoint(const std::filesystem::path& path) {
   d.state.next_snapshot_time = real("run_control/next_snapshot_time");
   d.state.settle_time = real("run_control/settle_time");
   d.state.settle_mean_kinetic_energy = real("run_control/settle_mean_kinetic_energy");
+  // Checkpoints of the run phase written before fills were checkpointed lack the fill's
+  // datasets: they were not written while filling.
+  if (e.integer.contains("run_control/filling")) {
+    d.state.filling = integer("run_control/filling") != 0;
+    d.state.settle_steps = integer("run_control/settle_steps");
+    d.state.settle_start_time = real("run_control/settle_start_time");
+    d.state.settle_peak_kinetic_energy = real("run_control/settle_peak_kinetic_energy");
+  }
   return d;
 }
 

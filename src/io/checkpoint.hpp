@@ -31,6 +31,11 @@ struct CheckpointState {
   double next_snapshot_time = 0;
   double settle_time = 0;
   double settle_mean_kinetic_energy = 0;
+  // A checkpoint written while the bed was being filled: the settling goes on when resumed.
+  bool filling = false;
+  std::int64_t settle_steps = 0;
+  double settle_start_time = 0;
+  double settle_peak_kinetic_energy = 0;
 
   bool operator==(const CheckpointState&) const = default;
 };

@@ -4,6 +4,7 @@
 // particle, a non-finite state, a particle leaving the domain) stopping with a message, exit
 // code 3 and a loadable last checkpoint. Beds are written by the tests (restart.read) so that
 // no test waits for a fill.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
@@ -395,24 +396,72 @@ TEST(RunControl, SaveStateAndStopByControlFile) {
   EXPECT_EQ(r.code, 4) << r.output;
 }
 
-// A stop while the bed is being filled exits with 4 and says that there is no checkpoint.
-TEST(RunControl, StopWhileFillingSaysThereIsNoCheckpoint) {
-  const fs::path dir = test_folder();
-  const fs::path c = write_case(dir, "filling", 1.0);
+// A case that fills its own bed of 300 beads (dropped from 45-75 mm above the floor, around
+// the tube), then runs 0.002 s; checkpoints every 0.02 s, so several fall within the fill.
+fs::path write_filling_case(const fs::path& dir, double settle_kinetic_energy = 2.0e-11) {
+  const fs::path c = write_case(dir, "filling", 0.002, "checkpoint: {interval: 0.02, keep: 3}\n");
   std::string text = read_text(c);
   const std::string from = "restart: {read: bed.h5}";
   text.replace(text.find(from), from.size(),
-               "fill: {count: 300, region: {min: [0.001, 0.1], max: [0.059, 0.19]}, "
-               "settle_kinetic_energy: 1.0e-30, max_time: 100.0}");
+               fmt::format("fill: {{count: 300, region: {{min: [0.001, 0.045], max: [0.059, "
+                           "0.075]}}, settle_kinetic_energy: {}, max_time: 100.0}}\n"
+                           "restart: {{write: packed_bed.h5}}",
+                           settle_kinetic_energy));
   std::ofstream(c) << text;
+  return c;
+}
+
+// A stop while the bed is being filled writes a checkpoint of the fill and exits with 4;
+// resumed, the fill goes on, settles, writes the packed bed and runs to the end.
+TEST(RunControl, StopWhileFillingWritesACheckpointAndResumes) {
+  const fs::path dir = test_folder();
+  const fs::path c = write_filling_case(dir);
   const fs::path out = dir / "run";
   Child run = spawn("run " + c.string() + " -o " + out.string(), dir / "run.out");
   ASSERT_TRUE(wait_for([&] { return read_text(run.log).find("settling:") != std::string::npos; }));
   std::ofstream(out / "stop").close();
   EXPECT_EQ(run.wait_code(), 4);
-  EXPECT_NE(read_text(run.log).find("stopped while filling"), std::string::npos)
-      << read_text(run.log);
-  EXPECT_TRUE(io::list_checkpoints(out).empty());
+  const std::string text = read_text(run.log);
+  EXPECT_NE(text.find("stop requested while filling: checkpoint"), std::string::npos) << text;
+  EXPECT_NE(text.find("go on with `ember resume"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(out / "packed_bed.h5"));
+  ASSERT_FALSE(io::list_checkpoints(out).empty());
+  EXPECT_TRUE(io::read_checkpoint(io::list_checkpoints(out).back()).state.filling);
+  const Result r = ember("resume " + out.string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("filling (settling for"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("settled after"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(out / "packed_bed.h5"));
+}
+
+// A fill killed after one of its scheduled checkpoints and resumed from it settles into the
+// same bed, bit for bit, as the fill that was never stopped, and the run phase ends the same.
+TEST(RunControl, ResumedFillIsBitIdentical) {
+  const fs::path dir = test_folder();
+  const fs::path c = write_filling_case(dir);
+  const Result full = ember("run " + c.string() + " -o " + (dir / "full").string());
+  ASSERT_EQ(full.code, 0) << full.output;
+  const fs::path out = dir / "run";
+  {
+    Child run = spawn("run " + c.string() + " -o " + out.string(), dir / "run.out");
+    ASSERT_TRUE(wait_for([&] { return newest_step(out) > 0; }));
+    kill(run.pid, SIGKILL);
+    run.wait_code();
+  }
+  ASSERT_TRUE(io::read_checkpoint(io::list_checkpoints(out).back()).state.filling)
+      << "killed after the fill: make the fill longer";
+  const Result r = ember("resume " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto bed = [](const fs::path& f) { return io::read_restart(f); };
+  const io::RestartData a = bed(dir / "full" / "packed_bed.h5");
+  const io::RestartData b = bed(out / "packed_bed.h5");
+  EXPECT_EQ(a.info.step, b.info.step);
+  EXPECT_EQ(a.particles.x[0], b.particles.x[0]);
+  EXPECT_EQ(a.particles.x[1], b.particles.x[1]);
+  EXPECT_EQ(a.particles.v[1], b.particles.v[1]);
+  expect_same_state(io::read_checkpoint(io::list_checkpoints(dir / "full").back()),
+                    io::read_checkpoint(io::list_checkpoints(out).back()));
+  EXPECT_EQ(read_text(dir / "full" / "particles.pvd"), read_text(out / "particles.pvd"));
 }
 
 // A second stop signal aborts at once (exit code 130) without a checkpoint.
