@@ -27,29 +27,13 @@
 #include "io/checkpoint.hpp"
 #include "io/pvd_series.hpp"
 #include "io/restart.hpp"
-
-extern char** environ;
+#include "run_helpers.hpp"
 
 namespace ember::app {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path test_folder() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::temp_directory_path() / (std::string("ember_run_control_") +
-                                                    info->test_suite_name() + "_" + info->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using namespace ember::app::test;  // NOLINT(google-build-using-namespace): the tests' helpers
 
 // `count` glass beads of 1 mm on a lattice from the floor of the quick case's bed up, around
 // its tube, with small deterministic velocities; `velocity(i)` may override particle i's.
@@ -98,90 +82,6 @@ fs::path write_case(const fs::path& dir, const std::string& name, double end_tim
                       << "run: {end_time: " << end_time << run_extra << "}\n"
                       << extra;
   return file;
-}
-
-struct Result {
-  int code = -1;
-  std::string output;
-};
-
-std::string fmt_log_name() { return "ember_run_control_" + std::to_string(::getpid()) + ".log"; }
-
-// Runs `ember args` through the shell, output (stdout and stderr) captured.
-Result ember(const std::string& args, const std::string& env = "") {
-  const fs::path log = fs::temp_directory_path() / fmt_log_name();
-  const std::string cmd =
-      env + " " + std::string(EMBER_EXECUTABLE) + " " + args + " > " + log.string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.output = read_text(log);
-  return r;
-}
-
-// An ember process in the background, its output in `log`; killed if the test ends first.
-struct Child {
-  pid_t pid = -1;
-  fs::path log;
-  Child() = default;
-  Child(Child&& o) noexcept : pid(std::exchange(o.pid, -1)), log(std::move(o.log)) {}
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-  Child& operator=(Child&&) = delete;
-  ~Child() {
-    if (pid > 0) {
-      kill(pid, SIGKILL);
-      waitpid(pid, nullptr, 0);
-    }
-  }
-  int wait_code() {
-    int status = 0;
-    waitpid(pid, &status, 0);
-    pid = -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-};
-Child spawn(const std::string& args, const fs::path& log) {
-  const std::string cmd =
-      "exec " + std::string(EMBER_EXECUTABLE) + " " + args + " > " + log.string() + " 2>&1";
-  Child c;
-  c.log = log;
-  const char* argv[] = {"/bin/sh", "-c", cmd.c_str(), nullptr};
-  EXPECT_EQ(posix_spawn(&c.pid, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ), 0);
-  return c;
-}
-
-// Waits up to 20 s for `ready`.
-template <typename Ready>
-bool wait_for(Ready ready) {
-  for (int k = 0; k < 2000; ++k) {
-    if (ready()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return false;
-}
-
-// The step of the newest checkpoint, from its name (checkpoint_<step>.h5): the file may be
-// pruned by the running process before it could be read.
-std::int64_t newest_step(const fs::path& dir) {
-  const auto all = io::list_checkpoints(dir);
-  return all.empty() ? -1 : std::stoll(all.back().stem().string().substr(11));
-}
-
-void expect_same_state(const io::CheckpointData& a, const io::CheckpointData& b) {
-  const auto& p = a.restart.particles;
-  const auto& q = b.restart.particles;
-  EXPECT_EQ(a.restart.info.step, b.restart.info.step);
-  EXPECT_EQ(a.restart.info.time, b.restart.info.time);
-  EXPECT_EQ(p.id, q.id);
-  EXPECT_EQ(p.x[0], q.x[0]);
-  EXPECT_EQ(p.x[1], q.x[1]);
-  EXPECT_EQ(p.v[0], q.v[0]);
-  EXPECT_EQ(p.v[1], q.v[1]);
-  EXPECT_EQ(p.omega, q.omega);
-  EXPECT_EQ(p.temperature, q.temperature);
-  EXPECT_EQ(a.restart.extras, b.restart.extras);  // contacts, loads, run control
-  EXPECT_EQ(a.state, b.state);
 }
 
 // 0 to T in one go, and 0 to T/2 (--until), stopped, then resumed to T: the final checkpoints
