@@ -11,6 +11,23 @@ namespace ember::coupling {
 
 CellLocator::CellLocator(const mesh::Mesh& mesh, double grid_size) : mesh_(mesh), h_(grid_size) {
   if (!(grid_size > 0)) throw Error("cell locator: the grid size must be positive");
+  edge_offsets_.assign(1, 0);
+  for (int c = 0; c < mesh.n_cells(); ++c) {
+    for (int f : mesh.faces_of_cell(c)) {
+      const auto fi = static_cast<std::size_t>(f);
+      const Vec3& s = mesh.face_area_vectors[fi];
+      const double length = mesh.face_areas[fi];
+      // S points out of the owner: into the owner is -S, into the neighbour +S; the offset from
+      // the face's first node, the same for both cells.
+      const Vec3& a = mesh.points[static_cast<std::size_t>(mesh.nodes_of_face(f)[0])];
+      const double nx = s[0] / length, ny = s[1] / length;
+      const double offset = nx * a[0] + ny * a[1];
+      const bool owned = mesh.owner[fi] == c;
+      const int other = !mesh.is_internal(f) ? -1 : owned ? mesh.neighbour[fi] : mesh.owner[fi];
+      edges_.push_back(owned ? Edge{-nx, -ny, -offset, other} : Edge{nx, ny, offset, other});
+    }
+    edge_offsets_.push_back(static_cast<std::uint32_t>(edges_.size()));
+  }
   const auto& b = mesh.bounding_box();
   lo_ = {{b.min[0], b.min[1]}};
   nx_ = std::max(1, static_cast<int>(std::ceil((b.max[0] - b.min[0]) / h_)));
@@ -54,31 +71,37 @@ CellLocator::CellLocator(const mesh::Mesh& mesh, double grid_size) : mesh_(mesh)
 }
 
 bool CellLocator::inside(int cell, const Vec2& p) const {
-  // Cells are convex and counter-clockwise (mesh.hpp): p is inside when it is left of, or on,
-  // every edge.
-  const auto nodes = mesh_.nodes_of_cell(cell);
-  const std::size_t n = nodes.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    const Vec3& a = mesh_.points[static_cast<std::size_t>(nodes[k])];
-    const Vec3& b = mesh_.points[static_cast<std::size_t>(nodes[(k + 1) % n])];
-    const double side = (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
-    if (side < 0) return false;
+  // Cells are convex: p is inside when it is on the inner side of, or on, every face's line.
+  const auto c = static_cast<std::size_t>(cell);
+  for (std::uint32_t k = edge_offsets_[c]; k < edge_offsets_[c + 1]; ++k) {
+    if (signed_distance(edges_[k], p) < 0) return false;
   }
   return true;
 }
 
 double CellLocator::distance_to_edges(int cell, const Vec2& p) const {
-  const auto nodes = mesh_.nodes_of_cell(cell);
-  const std::size_t n = nodes.size();
+  const auto c = static_cast<std::size_t>(cell);
   double nearest = std::numeric_limits<double>::max();
-  for (std::size_t k = 0; k < n; ++k) {
-    const Vec3& a = mesh_.points[static_cast<std::size_t>(nodes[k])];
-    const Vec3& b = mesh_.points[static_cast<std::size_t>(nodes[(k + 1) % n])];
-    const double ex = b[0] - a[0], ey = b[1] - a[1];
-    const double side = ex * (p[1] - a[1]) - ey * (p[0] - a[0]);
-    nearest = std::min(nearest, side / std::hypot(ex, ey));
+  for (std::uint32_t k = edge_offsets_[c]; k < edge_offsets_[c + 1]; ++k) {
+    nearest = std::min(nearest, signed_distance(edges_[k], p));
   }
   return nearest;
+}
+
+int CellLocator::locate_near(int near, const Vec2& p) const {
+  const auto c = static_cast<std::size_t>(near);
+  double farthest = 0;
+  int across = -1;
+  for (std::uint32_t k = edge_offsets_[c]; k < edge_offsets_[c + 1]; ++k) {
+    const double d = signed_distance(edges_[k], p);
+    if (d < farthest) {
+      farthest = d;
+      across = edges_[k].neighbour;
+    }
+  }
+  if (farthest == 0) return near;  // on the inner side of every face
+  if (across >= 0 && inside(across, p)) return across;
+  return locate(p);
 }
 
 int CellLocator::locate(const Vec2& p) const {

@@ -1,6 +1,9 @@
 // Finding the CFD cell that holds a point without scanning the mesh: the paper's search (Fig. 1).
 // A uniform grid of square "DEM cells" covers the mesh; each grid cell lists, once, the CFD cells
 // whose bounding boxes overlap it. A query tests only those, with an exact point-in-cell test.
+// The test uses each cell's faces as lines n . x = c with n the unit normal into the cell; the two
+// cells of a face use the same line with opposite signs, so the cells tile the mesh without gaps
+// or overlaps (a point on a face is in both, and locate() takes the one listed first).
 #pragma once
 
 #include <cstdint>
@@ -20,6 +23,11 @@ class CellLocator {
   // to the one listed first (deterministic).
   [[nodiscard]] int locate(const Vec2& p) const;
 
+  // The cell holding p when p is near cell `near` (a point of a particle whose centre is in
+  // it): `near` itself, else the neighbour across the face p is farthest outside of, else
+  // locate(p). The same answer as locate() but for points on a face (either of its cells).
+  [[nodiscard]] int locate_near(int near, const Vec2& p) const;
+
   // Whether cell `cell` holds p (the exact test of locate()).
   [[nodiscard]] bool contains(int cell, const Vec2& p) const { return inside(cell, p); }
   // The distance from p to the nearest edge line of convex cell `cell`: positive inside, so a
@@ -32,7 +40,19 @@ class CellLocator {
  private:
   [[nodiscard]] bool inside(int cell, const Vec2& p) const;
 
+  // A face of a cell as the line n . x = offset, n the unit normal into the cell, and the cell
+  // on its other side (-1 on the boundary).
+  struct Edge {
+    double nx, ny, offset;
+    int neighbour;
+  };
+  [[nodiscard]] static double signed_distance(const Edge& e, const Vec2& p) {
+    return e.nx * p[0] + e.ny * p[1] - e.offset;
+  }
+
   const mesh::Mesh& mesh_;
+  std::vector<Edge> edges_;  // the faces of cell c: edge_offsets_[c], [c + 1]
+  std::vector<std::uint32_t> edge_offsets_;
   Vec2 lo_{};
   double h_ = 0;
   int nx_ = 0, ny_ = 0;

@@ -1,5 +1,7 @@
 #include "coupling/void_fraction.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -25,47 +27,70 @@ VoidFraction::VoidFraction(const mesh::Mesh& mesh, const CellLocator& locator,
   void_fraction_.assign(static_cast<std::size_t>(mesh.n_cells()), 1.0);
 }
 
+void VoidFraction::shares_of(const dem::ParticleStore2& p, std::size_t i, Chunk& out) const {
+  const Vec2 centre = p.position(i);
+  const int home = locator_.locate(centre);
+  const std::size_t first = out.cells.size();
+  if (home < 0) {
+    ++out.outside;
+  } else if (const double r = p.radius[i]; locator_.distance_to_edges(home, centre) >= r) {
+    // Wholly inside its cell (the common case in cells larger than a particle): every sample
+    // point is there, no need to locate them.
+    out.cells.push_back(home);
+    out.weights.push_back(1.0);
+  } else {
+    const double weight = 1.0 / static_cast<double>(samples_.size());
+    for (const Vec2& s : samples_) {
+      int cell = locator_.locate_near(home, centre + r * s);
+      if (cell < 0) cell = home;  // pressed into a wall: counts where its centre is
+      std::size_t k = first;
+      while (k < out.cells.size() && out.cells[k] != cell) ++k;
+      if (k == out.cells.size()) {
+        out.cells.push_back(cell);
+        out.weights.push_back(0.0);
+      }
+      out.weights[k] += weight;
+    }
+  }
+  out.counts.push_back(static_cast<std::uint32_t>(out.cells.size() - first));
+}
+
 void VoidFraction::compute(const dem::ParticleStore2& p) {
-  std::fill(solids_volume_.begin(), solids_volume_.end(), 0.0);
+  // The particles in one contiguous range per thread, each into its own buffers, joined in
+  // particle order: the shares, and the sums below, are the same on any number of threads.
+  const std::size_t n = p.size();
+  const int threads = n >= 2048 ? omp_get_max_threads() : 1;
+  chunks_.resize(static_cast<std::size_t>(std::max(threads, 1)));
+  const std::size_t per_chunk = (n + chunks_.size() - 1) / chunks_.size();
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+  for (std::size_t t = 0; t < chunks_.size(); ++t) {
+    Chunk& chunk = chunks_[t];
+    chunk.cells.clear();
+    chunk.weights.clear();
+    chunk.counts.clear();
+    chunk.outside = 0;
+    const std::size_t end = std::min(n, (t + 1) * per_chunk);
+    for (std::size_t i = t * per_chunk; i < end; ++i) shares_of(p, i, chunk);
+  }
   outside_ = 0;
   shares_.offsets.assign(1, 0);
   shares_.cells.clear();
   shares_.weights.clear();
-  const double weight = 1.0 / static_cast<double>(samples_.size());
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Vec2 centre = p.position(i);
-    const int home = locator_.locate(centre);
-    if (home < 0) {
-      ++outside_;
-      shares_.offsets.push_back(static_cast<std::uint32_t>(shares_.cells.size()));
-      continue;
+  for (const Chunk& chunk : chunks_) {
+    outside_ += chunk.outside;
+    for (std::uint32_t count : chunk.counts) {
+      shares_.offsets.push_back(shares_.offsets.back() + count);
     }
+    shares_.cells.insert(shares_.cells.end(), chunk.cells.begin(), chunk.cells.end());
+    shares_.weights.insert(shares_.weights.end(), chunk.weights.begin(), chunk.weights.end());
+  }
+  std::fill(solids_volume_.begin(), solids_volume_.end(), 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
     const double r = p.radius[i];
-    const std::size_t first = shares_.cells.size();
-    // A particle wholly inside its cell (the common case in cells larger than a particle) puts
-    // every sample point there: no need to locate them.
-    if (locator_.distance_to_edges(home, centre) >= r) {
-      shares_.cells.push_back(home);
-      shares_.weights.push_back(1.0);
-    } else {
-      for (const Vec2& s : samples_) {
-        const Vec2 at = centre + r * s;
-        int cell = locator_.contains(home, at) ? home : locator_.locate(at);
-        if (cell < 0) cell = home;
-        std::size_t k = first;
-        while (k < shares_.cells.size() && shares_.cells[k] != cell) ++k;
-        if (k == shares_.cells.size()) {
-          shares_.cells.push_back(cell);
-          shares_.weights.push_back(0.0);
-        }
-        shares_.weights[k] += weight;
-      }
-    }
     const double volume = 4.0 / 3.0 * std::numbers::pi * r * r * r;
-    for (std::size_t k = first; k < shares_.cells.size(); ++k) {
+    for (std::uint32_t k = shares_.offsets[i]; k < shares_.offsets[i + 1]; ++k) {
       solids_volume_[static_cast<std::size_t>(shares_.cells[k])] += shares_.weights[k] * volume;
     }
-    shares_.offsets.push_back(static_cast<std::uint32_t>(shares_.cells.size()));
   }
   for (int c = 0; c < mesh_.n_cells(); ++c) {
     void_fraction_[static_cast<std::size_t>(c)] =

@@ -7,7 +7,8 @@
 // sum over cells of solids volume equals the particles' total volume to round-off.
 //
 // Usage: VoidFraction vf(mesh, locator, {d_p, 0.3, 16}); vf.compute(particles);
-// Limitations: serial; the share is exact in the limit of many sample points (16 give the
+// Threaded over particles (the same result on any number of threads).
+// Limitations: the share is exact in the limit of many sample points (16 give the
 // cell shares to a few percent of a particle for cells larger than a particle).
 #pragma once
 
@@ -54,8 +55,18 @@ class VoidFraction {
   [[nodiscard]] std::size_t particles_outside() const { return outside_; }
 
  private:
+  // One thread's particles: their cells and weights in order, the count of each.
+  struct Chunk {
+    std::vector<int> cells;
+    std::vector<double> weights;
+    std::vector<std::uint32_t> counts;
+    std::size_t outside = 0;
+  };
+  void shares_of(const dem::ParticleStore2& p, std::size_t i, Chunk& out) const;
+
   const mesh::Mesh& mesh_;
   const CellLocator& locator_;
+  std::vector<Chunk> chunks_;
   VoidFractionSettings settings_;
   std::vector<Vec2> samples_;  // on the unit circle's disk
   std::vector<double> solids_volume_, void_fraction_;
