@@ -23,10 +23,19 @@ void exchange(const mesh::Mesh& mesh, const CellShares& shares, const ExchangeMo
   sources.momentum_implicit.assign(n_cells, 0.0);
   sources.heat.assign(n_cells, 0.0);
   const double prandtl = gas.viscosity * gas.heat_capacity / gas.conductivity;
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  const auto n = static_cast<std::ptrdiff_t>(p.size());
+  sources.particle_explicit.resize(p.size());
+  sources.particle_beta.resize(p.size());
+  sources.particle_heat.resize(p.size());
+  // Each particle's loads in parallel; the reactions are then shared out to the cells in
+  // particle order, so the sums are the same on any number of threads.
+#pragma omp parallel for schedule(static) if (n >= 2048)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
     const std::uint32_t begin = shares.offsets[i], end = shares.offsets[i + 1];
     if (begin == end) {  // outside the gas: no exchange
       p.external_force[0][i] = p.external_force[1][i] = p.external_heat_rate[i] = 0;
+      sources.particle_explicit[i] = {};
+      sources.particle_beta[i] = sources.particle_heat[i] = 0;
       continue;
     }
     // The gas at the particle: its cells weighted by its share of each.
@@ -52,14 +61,18 @@ void exchange(const mesh::Mesh& mesh, const CellShares& shares, const ExchangeMo
     const double q = RanzMarshall::heat_rate(models.nusselt->nusselt(re, prandtl), d,
                                              gas.conductivity, t_gas, p.temperature[i]);
     p.external_heat_rate[i] = q;
-    // Eqs. 30, 33: the reactions, per unit cell volume V = area x d_p (Eq. 20), shared out.
-    const Vec2 explicit_part = beta * p.velocity(i) - buoyancy;
-    for (std::uint32_t k = begin; k < end; ++k) {
+    sources.particle_explicit[i] = beta * p.velocity(i) - buoyancy;
+    sources.particle_beta[i] = beta;
+    sources.particle_heat[i] = q;
+  }
+  // Eqs. 30, 33: the reactions, per unit cell volume V = area x d_p (Eq. 20), shared out.
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::uint32_t k = shares.offsets[i]; k < shares.offsets[i + 1]; ++k) {
       const auto c = static_cast<std::size_t>(shares.cells[k]);
       const double w = shares.weights[k] / (mesh.cell_volumes[c] * depth);
-      sources.momentum_explicit[c] += w * explicit_part;
-      sources.momentum_implicit[c] += w * beta;
-      sources.heat[c] -= w * q;
+      sources.momentum_explicit[c] += w * sources.particle_explicit[i];
+      sources.momentum_implicit[c] += w * sources.particle_beta[i];
+      sources.heat[c] -= w * sources.particle_heat[i];
     }
   }
 }

@@ -33,6 +33,10 @@ struct ExchangeSources {
   std::vector<Vec2> momentum_explicit;    // [N/m3]
   std::vector<double> momentum_implicit;  // [kg/m3/s], multiplies u_cell with a minus sign
   std::vector<double> heat;               // [W/m3], into the gas: -sum q_pf / V (Eq. 33 times c_f)
+  // Each particle's reaction before it is shared out (reused between calls): beta v_p - F_b,
+  // beta and q_pf.
+  std::vector<Vec2> particle_explicit;
+  std::vector<double> particle_beta, particle_heat;
 };
 
 // The laws the exchange uses (rows of the registries in models.hpp).
