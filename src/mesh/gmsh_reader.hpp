@@ -20,8 +20,10 @@ struct LoadOptions {
 
 // Loads `file` (.geo or .msh). `parameters` override the .geo's
 // DefineConstant[ name = {default, Name "Parameters/name"} ]; an undeclared name is an error
-// listing the declared ones. Throws InputError naming the file on any problem. Callable many
-// times in one process (each call opens and closes its own Gmsh session); calls are serialised.
+// listing the declared ones. Throws InputError naming the file on any problem, also when Gmsh
+// itself crashes on a damaged file: Gmsh runs in a forked child process (its own session, opened
+// and closed there), which sends the model's arrays back through a pipe; the calling process
+// never runs Gmsh. Callable many times in one process, from any thread.
 [[nodiscard]] Mesh load_mesh(const std::filesystem::path& file,
                              const std::map<std::string, double>& parameters = {},
                              const LoadOptions& options = {});

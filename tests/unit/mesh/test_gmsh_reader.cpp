@@ -2,10 +2,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <numbers>
+#include <thread>
+#include <vector>
 
 #include "core/error.hpp"
 #include "mesh/gmsh_reader.hpp"
@@ -268,6 +271,42 @@ TEST(GmshReader, StandardExceptionFromGmshIsAnInputError) {
   EXPECT_THAT(message, HasSubstr("gmsh_throws.msh: Gmsh failed to read the file"));
   EXPECT_THAT(message, HasSubstr("Gmsh stopped with std::bad_array_new_length"));
   EXPECT_NO_THROW((void)load_mesh(data_dir / "square.msh"));
+}
+
+// Damaged .msh files on which Gmsh 4.8's own MSH reader crashes (tests/fuzz/gmsh_crashes/,
+// found by tests/fuzz/fuzz_mesh_reader.cpp): Gmsh runs in a child process, so the crash is an
+// InputError naming the file and the signal, this process goes on, and the next file reads.
+TEST(GmshReader, CrashInsideGmshIsAnInputError) {
+  const std::filesystem::path crashes = source_dir / "tests/fuzz/gmsh_crashes";
+  for (const auto& [name, signal] :
+       {std::pair{"bad_free.msh", "SIGABRT"}, std::pair{"duplicate_node_segv.msh", "SIGSEGV"}}) {
+    const std::string message = input_error([&] { (void)load_mesh(crashes / name); });
+    EXPECT_THAT(message, HasSubstr((crashes / name).string() + ": Gmsh failed to read the file"));
+    EXPECT_THAT(message,
+                HasSubstr(std::string("Gmsh crashed (its process was killed by ") + signal))
+        << "Gmsh 4.8.4 dies by this signal on the file (README.md there); a newer Gmsh may not";
+    EXPECT_THAT(message, HasSubstr("the file is likely damaged, or not a mesh Gmsh can read"));
+  }
+  EXPECT_NO_THROW((void)load_mesh(data_dir / "square.msh"));
+}
+
+// The calling process may have other threads (the tests' OpenMP pool, a logger): the child has
+// only the calling thread. One that allocates all the while must not leave the child's allocator
+// locked (glibc's fork takes and resets the malloc locks).
+TEST(GmshReader, ReadsWhileAnotherThreadAllocates) {
+  std::atomic<bool> done = false;
+  std::thread busy([&] {
+    while (!done) {
+      std::vector<std::vector<double>> v(64);
+      for (auto& x : v) x.resize(1000);
+    }
+  });
+  for (int i = 0; i < 5; ++i) {
+    const Mesh m = load_mesh(data_dir / "square.geo");
+    EXPECT_GT(m.n_cells(), 0);
+  }
+  done = true;
+  busy.join();
 }
 
 }  // namespace
