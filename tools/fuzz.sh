@@ -4,9 +4,10 @@
 # -fsanitize=fuzzer,address,undefined in build-fuzz/, seeds each target's corpus from the
 # project's own cases and test meshes, and runs each for SECONDS (default 60). Any finding (a
 # crash, a sanitizer report, an exception other than ember::InputError, a hang past 10 s, a leak,
-# more than 2 GB of memory) fails the run, except a crash inside Gmsh's own reader (reported,
-# kept as build-fuzz/findings/gmsh-*). The input is kept as build-fuzz/findings/<target>-crash-*
-# (or leak-, timeout-, oom-), to replay with build-fuzz/tests/fuzz/fuzz_<target> FILE.
+# more than 2 GB of memory) fails the run. Gmsh runs in a child process of load_mesh, so a crash
+# inside Gmsh's own reader is an InputError, not a finding. The input is kept as
+# build-fuzz/findings/<target>-crash-* (or leak-, timeout-, oom-), to replay with
+# build-fuzz/tests/fuzz/fuzz_<target> FILE.
 #   bash tools/fuzz.sh            # CI: 60 s each
 #   bash tools/fuzz.sh 3600       # by hand: an hour each; the corpus grows in build-fuzz/corpus/
 set -euo pipefail
@@ -65,19 +66,11 @@ for target in case_loader mesh_reader mesh_builder; do
   options=()
   [ -f "tests/fuzz/$target.dict" ] && options+=(-dict="tests/fuzz/$target.dict")
   [ -f "build-fuzz/$target.dict" ] && options+=(-dict="build-fuzz/$target.dict")
-  # Gmsh 4.8's own MSH reader crashes on some damaged files (the gmsh command too), and takes
-  # the memory that counts in the file ask for: the mesh reader runs in fork mode, going on after
-  # a crash or running out of memory; crashes are replayed below to tell Gmsh's from ember's.
-  [ "$target" = mesh_reader ] && options+=(-fork=1 -ignore_crashes=1 -ignore_ooms=1 -ignore_timeouts=0)
   ok=1
   "build-fuzz/tests/fuzz/fuzz_$target" "${options[@]}" -max_total_time="$seconds" -timeout=10 \
     -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
     -artifact_prefix="build-fuzz/findings/$target-" "$corpus/$target" \
     2>"build-fuzz/fuzz_$target.log" || ok=0
-  # Fork mode exits with the code of the last crash it went on after: those are judged below.
-  if [ $ok = 0 ] && [ "$target" = mesh_reader ] && grep -q "INFO: fuzzed for" "build-fuzz/fuzz_$target.log"; then
-    ok=1
-  fi
   if [ $ok = 0 ]; then
     status=1
     echo "fuzz_$target: a finding; the log is build-fuzz/fuzz_$target.log, the input:"
@@ -90,36 +83,11 @@ for target in case_loader mesh_reader mesh_builder; do
   fi
 done
 
-# The mesh reader's crashes: Gmsh's own when, going out from the innermost frame of the first
-# stack, a frame in libgmsh comes before any of ember's (ember calls Gmsh, never the reverse);
-# reported and kept as build-fuzz/findings/gmsh-*. Any other is ember's and fails the run.
-for f in build-fuzz/findings/mesh_reader-crash-*; do
-  [ -e "$f" ] || continue
-  report=$(build-fuzz/tests/fuzz/fuzz_mesh_reader "$f" 2>&1 || true)
-  frame=$(awk '/^ +#[0-9]+ /{seen=1; print; next} seen{exit}' <<<"$report" |
-    grep -E 'libgmsh\.so|ember::|LLVMFuzzerTestOneInput' |
-    sed -n 1p)  # not head: an early exit would be SIGPIPE under pipefail
-  if grep -q 'libgmsh\.so' <<<"$frame"; then
-    mv "$f" "build-fuzz/findings/gmsh-${f##*/}"
-    echo "fuzz_mesh_reader: a crash inside Gmsh's own reader, not in ember's code (kept as" \
-      "build-fuzz/findings/gmsh-${f##*/}):"
-    grep -m1 -E 'ERROR|SUMMARY' <<<"$report" || true
-    echo "$frame"
-  else
-    status=1
-    echo "fuzz_mesh_reader: a crash in ember's code with $f:"
-    sed -n 1,40p <<<"$report"
-  fi
-done
-# Memory that Gmsh asked for, as counts in the file said: reported. Fork mode goes on after a
-# leak or a timeout too: Gmsh's leaks are suppressed, so any reported is ember's, as a timeout is.
+# Gmsh runs in load_mesh's child process (src/mesh/gmsh_reader.cpp), with the fuzzer's malloc
+# limit: where counts in a damaged file make Gmsh ask for more than 2 GB, the child stops with
+# an oom- input and the fuzzer goes on (load_mesh reports an InputError). Reported, not failing.
 for f in build-fuzz/findings/mesh_reader-oom-*; do
   [ -e "$f" ] || continue
-  echo "fuzz_mesh_reader: Gmsh asked for more than 2 GB for $f (not failing the run)"
-done
-for f in build-fuzz/findings/mesh_reader-leak-* build-fuzz/findings/mesh_reader-timeout-*; do
-  [ -e "$f" ] || continue
-  status=1
-  echo "fuzz_mesh_reader: a finding with $f (replay: build-fuzz/tests/fuzz/fuzz_mesh_reader $f)"
+  echo "fuzz_mesh_reader: Gmsh's process asked for more than 2 GB for $f (not failing the run)"
 done
 exit $status
