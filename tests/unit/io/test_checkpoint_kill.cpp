@@ -6,7 +6,6 @@
 // list_checkpoints finds and checks its particles bit for bit.
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sys/inotify.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -18,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "checkpoint_watch.hpp"
 #include "io/checkpoint.hpp"
 #include "io_test_support.hpp"
 
@@ -49,45 +49,7 @@ RestartInfo info_of_step(std::int64_t step) {
   }
 }
 
-bool is_temporary(const std::string& name) { return name.starts_with(".checkpoint_"); }
-
-// The folder's temporaries appearing (IN_CREATE) and renamed away (IN_MOVED_FROM).
-class TemporaryWatch {
- public:
-  explicit TemporaryWatch(const fs::path& folder) : fd_(::inotify_init1(IN_CLOEXEC)) {
-    if (fd_ < 0 || ::inotify_add_watch(fd_, folder.c_str(), IN_CREATE | IN_MOVED_FROM) < 0) {
-      throw std::runtime_error("inotify failed");
-    }
-  }
-  ~TemporaryWatch() { ::close(fd_); }
-  TemporaryWatch(const TemporaryWatch&) = delete;
-  TemporaryWatch& operator=(const TemporaryWatch&) = delete;
-
-  // Blocks until a temporary is created (true) or renamed (false).
-  bool next() {
-    for (;;) {
-      if (pending_.empty()) {
-        alignas(inotify_event) char buffer[8192];
-        const ssize_t n = ::read(fd_, buffer, sizeof buffer);
-        if (n <= 0) throw std::runtime_error("inotify read failed");
-        for (ssize_t at = 0; at < n;) {
-          const auto* e = reinterpret_cast<const inotify_event*>(buffer + at);
-          if (e->len > 0 && is_temporary(e->name)) pending_.push_back((e->mask & IN_CREATE) != 0);
-          at += static_cast<ssize_t>(sizeof(inotify_event) + e->len);
-        }
-      }
-      if (!pending_.empty()) {
-        const bool created = pending_.front();
-        pending_.erase(pending_.begin());
-        return created;
-      }
-    }
-  }
-
- private:
-  int fd_;
-  std::vector<bool> pending_;
-};
+using test::TemporaryWatch;
 
 struct Killed {
   bool temporary_left = false;  // the kill came while a checkpoint's file was being written
@@ -118,9 +80,7 @@ Killed kill_while_writing(const fs::path& folder, int whole, double fraction) {
   int status = 0;
   ::waitpid(pid, &status, 0);
   EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
-  for (const auto& entry : fs::directory_iterator(folder)) {
-    if (is_temporary(entry.path().filename().string())) k.temporary_left = true;
-  }
+  k.temporary_left = test::has_checkpoint_temporary(folder);
   return k;
 }
 
