@@ -15,12 +15,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <limits>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <utility>
 
+#include "checkpoint_watch.hpp"
 #include "core/error.hpp"
 #include "dem/insertion.hpp"
 #include "io/checkpoint.hpp"
@@ -246,18 +248,20 @@ TEST(RunControl, ResumeIsBitIdenticalTwoThreads) { check_bit_identical_resume(2)
 // The same with the gas on (the quick case's gas, inlet 1.2 m/s, k-epsilon, energy, a hot tube):
 // particles, gas fields, tube statistics, probes.csv, tube_profile.csv and the gas series of a
 // run stopped at T/2 and resumed equal those of the run done in one go, bit for bit.
+const std::string coupled_gas =
+    "gas:\n"
+    "  boundaries:\n"
+    "    - {patch: inlet, type: velocity_inlet, velocity: [0.0, 1.2], temperature: 273}\n"
+    "    - {patch: outlet, type: pressure_outlet}\n"
+    "    - {patch: walls, type: wall}\n"
+    "    - {patch: tube, type: wall, temperature: 373.0}\n"
+    "tube: {patch: tube, centre: [0.03, 0.035], statistics_start: 0.001, probes_interval: "
+    "2.0e-4}\n";
+
 void check_bit_identical_coupled_resume(int threads) {
   const fs::path dir = test_folder();
   write_bed(dir / "bed.h5", 2100);
-  const std::string gas =
-      "gas:\n"
-      "  boundaries:\n"
-      "    - {patch: inlet, type: velocity_inlet, velocity: [0.0, 1.2], temperature: 273}\n"
-      "    - {patch: outlet, type: pressure_outlet}\n"
-      "    - {patch: walls, type: wall}\n"
-      "    - {patch: tube, type: wall, temperature: 373.0}\n"
-      "tube: {patch: tube, centre: [0.03, 0.035], statistics_start: 0.001, probes_interval: "
-      "2.0e-4}\n";
+  const std::string& gas = coupled_gas;
   const fs::path c = write_case(dir, "coupled", 0.004,
                                 gas +
                                     "output: {particles_interval: 0.0015, gas_interval: 0.0015}\n"
@@ -459,6 +463,79 @@ TEST(RunControl, KilledRunResumesFromWholeCheckpointsWithoutDuplicateRows) {
     EXPECT_NEAR(entries[k].time, 0.001 * static_cast<double>(k), 1e-12) << k;
     EXPECT_TRUE(fs::exists(out / entries[k].file)) << entries[k].file;
   }
+}
+
+// SIGKILL on the `ember` executable itself, aimed (through inotify) at the moment it writes a
+// checkpoint of a coupled run (gas fields, tube statistics and all): the run is killed, resumed,
+// killed again, ... at moments spread over the writing of a checkpoint's file, from the creation
+// of its temporary to the rename (by the time the previous one took). After each kill every
+// checkpoint listed loads, and the last `ember resume` finishes with exit code 0, with one probe
+// row per probe time (none twice).
+TEST(RunControl, SigkillWhileEmberWritesACheckpointResumesToTheEnd) {
+  const fs::path dir = test_folder();
+  write_bed(dir / "bed.h5", 300);
+  // 800 steps of 5e-6 s; a checkpoint every 40 steps (4 gas steps).
+  const fs::path c =
+      write_case(dir, "sigkill", 0.004, coupled_gas + "checkpoint: {interval: 2.0e-4, keep: 3}\n");
+  const fs::path out = dir / "run";
+  fs::create_directories(out);  // an empty folder holds no run: `ember run` writes into it
+  constexpr int kills = 5;
+  int kills_mid_write = 0;
+  std::int64_t reached = -1;
+  for (int k = 0; k < kills; ++k) {
+    io::test::TemporaryWatch watch(out);
+    const std::string args =
+        k == 0 ? "run " + c.string() + " -o " + out.string() : "resume " + out.string();
+    Child run = spawn(args + " --threads 1", dir / ("run" + std::to_string(k) + ".out"));
+    // Two checkpoints written whole (their file's time measured), then the kill a fraction
+    // 0, 1/5, ..., 4/5 of that time into the writing of the next.
+    using Clock = std::chrono::steady_clock;
+    Clock::time_point created;
+    std::chrono::microseconds file_time{};
+    for (int renamed = 0; renamed < 2;) {
+      if (watch.next()) {
+        created = Clock::now();
+      } else {
+        file_time = std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - created);
+        ++renamed;
+      }
+    }
+    while (!watch.next()) {
+    }
+    std::this_thread::sleep_for(file_time * k / kills);
+    ASSERT_EQ(kill(run.pid, SIGKILL), 0);
+    int status = 0;
+    ASSERT_EQ(waitpid(run.pid, &status, 0), run.pid);
+    run.pid = -1;
+    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL)
+        << "kill " << k << " came after the run ended:\n"
+        << read_text(run.log);
+    if (io::test::has_checkpoint_temporary(out)) ++kills_mid_write;
+
+    const auto all = io::list_checkpoints(out);
+    ASSERT_FALSE(all.empty()) << "kill " << k;
+    for (const auto& p : all) {
+      EXPECT_NO_THROW({
+        const io::CheckpointData d = io::read_checkpoint(p);
+        EXPECT_EQ(d.restart.extras.real.count("gas/ux"), 1U) << p;
+      }) << p;
+    }
+    // Each run got two checkpoints further than the one it started from.
+    EXPECT_GT(newest_step(out), reached) << "kill " << k;
+    reached = newest_step(out);
+  }
+  const Result r = ember("resume " + out.string() + " --threads 1");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("resumed from"), std::string::npos) << r.output;
+  EXPECT_EQ(io::list_checkpoints(out).back().filename(), "checkpoint_0000000800.h5");
+  EXPECT_FALSE(io::test::has_checkpoint_temporary(out));
+  const std::string probes = read_text(out / "probes.csv");
+  EXPECT_EQ(std::count(probes.begin(), probes.end(), '\n'), 1 + 21) << probes;
+  // Kills land inside a write unless the write is done before this process wakes up (inotify)
+  // and sleeps its fraction: most do on a 2-core machine; the test means something if some do.
+  EXPECT_GE(kills_mid_write, 1);
+  std::cout << kills_mid_write << " of " << kills
+            << " kills came while ember was writing a checkpoint's file\n";
 }
 
 // A failed run: exit code 3, a message naming the particle, the time, the step and a likely
