@@ -61,17 +61,8 @@ class FdStreamBuf : public std::streambuf {
   }
   bool write_all(const char* data, std::size_t n) {
     if (error_number_ != 0) return false;
-    while (n > 0) {
-      const ssize_t written = ::write(fd_, data, n);
-      if (written < 0) {
-        if (errno == EINTR) continue;
-        error_number_ = errno;
-        return false;
-      }
-      data += written;
-      n -= static_cast<std::size_t>(written);
-    }
-    return true;
+    error_number_ = write_fully(fd_, std::string_view(data, n));
+    return error_number_ == 0;
   }
 
   int fd_;
@@ -113,6 +104,18 @@ void fsync_and_rename(const std::filesystem::path& tmp, const std::filesystem::p
 }
 
 }  // namespace
+
+int write_fully(int fd, std::string_view bytes) noexcept {
+  while (!bytes.empty()) {
+    const ssize_t written = ::write(fd, bytes.data(), bytes.size());
+    if (written < 0) {
+      if (errno == EINTR) continue;
+      return errno;
+    }
+    bytes.remove_prefix(static_cast<std::size_t>(written));
+  }
+  return 0;
+}
 
 std::string write_failure_cause(int error_number) {
   switch (error_number) {

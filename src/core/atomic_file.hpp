@@ -22,6 +22,10 @@ namespace ember {
 // another folder". Known: ENOSPC, EDQUOT, EFBIG, EIO, EROFS, EACCES, EPERM; others: strerror.
 [[nodiscard]] std::string write_failure_cause(int error_number);
 
+// write(2) of all of `bytes` to `fd`, going on after EINTR and partial writes: 0 when all is
+// written, else the errno of the refused write (for write_failure_cause). Async-signal-safe.
+[[nodiscard]] int write_fully(int fd, std::string_view bytes) noexcept;
+
 // A file that could not be written because the operating system refused: what() is
 // "cannot write '<path>': <write_failure_cause> (the earlier '<name>' is unchanged)".
 class WriteError : public Error {

@@ -19,6 +19,7 @@
 #include <string_view>
 #include <unordered_map>
 
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "mesh/gmsh_report.hpp"
 #include "mesh/mesh_builder.hpp"
@@ -228,19 +229,6 @@ GmshModel run_gmsh(const std::string& src, bool is_geo,
 
 // ---- The reading child process ---------------------------------------------------------------
 
-// write(2) until all is written, through EINTR and partial writes; false on another error.
-bool write_all(int fd, std::string_view bytes) {
-  while (!bytes.empty()) {
-    const ssize_t n = ::write(fd, bytes.data(), bytes.size());
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return false;
-    }
-    bytes.remove_prefix(static_cast<std::size_t>(n));
-  }
-  return true;
-}
-
 // The exit status of a child that could not send its report; 0 when it did.
 constexpr int child_write_failed = 1;
 constexpr int child_sanitizer_report = 3;
@@ -272,7 +260,7 @@ constexpr int child_sanitizer_report = 3;
     report = encode_gmsh_error(
         fmt::format("{}: Gmsh failed to read the file: an unknown exception", src));
   }
-  ::_exit(write_all(fd, report) ? 0 : child_write_failed);
+  ::_exit(write_fully(fd, report) == 0 ? 0 : child_write_failed);
 }
 
 // Closes a file descriptor on scope exit.
