@@ -1,9 +1,14 @@
 #include "io/csv_series.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
+#include <fstream>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 #include "core/atomic_file.hpp"
@@ -15,8 +20,32 @@ CsvSeries::CsvSeries(const std::filesystem::path& path) : path_(path) {}
 
 CsvSeries::CsvSeries(const std::filesystem::path& path, const std::string& header) : path_(path) {
   write_file_atomically(path, [&](std::ostream& o) { o << header << '\n'; });
-  out_.open(path, std::ios::app);
-  if (!out_) throw Error(fmt::format("cannot open '{}' to append rows", path.string()));
+  open_for_appending();
+}
+
+CsvSeries::~CsvSeries() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+CsvSeries::CsvSeries(CsvSeries&& other) noexcept
+    : path_(std::move(other.path_)), fd_(std::exchange(other.fd_, -1)) {}
+
+CsvSeries& CsvSeries::operator=(CsvSeries&& other) noexcept {
+  if (this != &other) {
+    if (fd_ >= 0) ::close(fd_);
+    path_ = std::move(other.path_);
+    fd_ = std::exchange(other.fd_, -1);
+  }
+  return *this;
+}
+
+void CsvSeries::open_for_appending() {
+  fd_ = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (fd_ < 0) {
+    const int error = errno;
+    throw WriteError(error, fmt::format("cannot open '{}' to append rows: {}", path_.string(),
+                                        write_failure_cause(error)));
+  }
 }
 
 CsvSeries CsvSeries::resume(const std::filesystem::path& path, const std::string& header,
@@ -52,15 +81,17 @@ CsvSeries CsvSeries::resume(const std::filesystem::path& path, const std::string
     for (const auto& l : kept) o << l << '\n';
   });
   CsvSeries s(path);
-  s.out_.open(path, std::ios::app);
-  if (!s.out_) throw Error(fmt::format("cannot open '{}' to append rows", path.string()));
+  s.open_for_appending();
   return s;
 }
 
 void CsvSeries::append(const std::string& row) {
-  out_ << row << '\n';
-  out_.flush();
-  if (!out_) throw RunError(fmt::format("cannot write to '{}' (disk full?)", path_.string()));
+  const std::string line = row + '\n';
+  if (const int error = write_fully(fd_, line); error != 0) {
+    throw WriteError(error, fmt::format("cannot append a row to '{}': {}; the rows before it are "
+                                        "kept (a partial last row is dropped on resume)",
+                                        path_.string(), write_failure_cause(error)));
+  }
 }
 
 }  // namespace ember::io

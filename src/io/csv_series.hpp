@@ -1,10 +1,14 @@
-// A CSV time series that grows by one row at a time (probes.csv): each row is written with its
-// newline and flushed, so a run stopped at any moment leaves whole rows and at most one partial
-// last line, which resume() drops together with the rows after the checkpoint's time.
+// A CSV time series that grows by one row at a time (probes.csv, gas_residuals.csv): each row is
+// written with its newline by one write(2) of its own (no stream buffer in between), so a run
+// stopped at any moment leaves whole rows and at most one partial last line, which resume()
+// drops together with the rows after the checkpoint's time.
+//
+// A row the operating system refuses (a full disk, a quota, a file size limit, a failing device)
+// throws ember::WriteError naming the file and the cause in the words of the other writers
+// (write_failure_cause, core/atomic_file.hpp).
 #pragma once
 
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 namespace ember::io {
@@ -18,15 +22,22 @@ class CsvSeries {
   // series when the file does not exist. InputError when its header is another one.
   static CsvSeries resume(const std::filesystem::path& path, const std::string& header,
                           double time);
+  ~CsvSeries();
+  CsvSeries(CsvSeries&& other) noexcept;
+  CsvSeries& operator=(CsvSeries&& other) noexcept;
+  CsvSeries(const CsvSeries&) = delete;
+  CsvSeries& operator=(const CsvSeries&) = delete;
 
-  // Appends one row (without its newline) and flushes it.
+  // Appends one row (without its newline). WriteError when the system refuses it.
   void append(const std::string& row);
   [[nodiscard]] const std::filesystem::path& path() const { return path_; }
 
  private:
   explicit CsvSeries(const std::filesystem::path& path);
+  // Opens path_ for appending rows.
+  void open_for_appending();
   std::filesystem::path path_;
-  std::ofstream out_;
+  int fd_ = -1;
 };
 
 }  // namespace ember::io

@@ -5,12 +5,14 @@
 // A full disk cannot be made on demand without root, so the tests provoke the same path with a
 // file size limit: a forked child sets RLIMIT_FSIZE and ignores SIGXFSZ, and then write(2) fails
 // with EFBIG past the limit (POSIX setrlimit, Linux's setrlimit(2) man page).
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <filesystem>
@@ -22,6 +24,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "io/checkpoint.hpp"
+#include "io/csv_series.hpp"
 #include "io_test_support.hpp"
 
 namespace ember::io {
@@ -156,6 +159,49 @@ TEST(WriteFailures, CheckpointWriterPastTheFileSizeLimit) {
   }
   EXPECT_EQ(read_checkpoint(earlier).state.run_step, 100);
   EXPECT_EQ(list_checkpoints(folder), std::vector<fs::path>{earlier});
+}
+
+// A row of a CSV series (probes.csv, gas_residuals.csv) past the limit: WriteError naming the
+// file and EFBIG in the words of the other writers; the rows before are whole, and the partial
+// row that the refused write(2) may leave is dropped when the series is resumed. A resumed series
+// refuses its next row the same way.
+TEST(WriteFailures, CsvSeriesRowPastTheFileSizeLimit) {
+  const fs::path folder = test::fresh_folder();
+  const fs::path path = folder / "probes.csv";
+  const std::string header = "time,bin_0,bin_1";
+  const auto row = [](int k) {
+    return fmt::format("{:.6e},{:.6e},{:.6e}", k * 1e-4, 1.0 * k, 2.0);
+  };
+  const ChildResult r = run_with_file_size_limit(10000, [&] {
+    CsvSeries series(path, header);
+    for (int k = 0; k < 100000; ++k) series.append(row(k));
+  });
+  EXPECT_EQ(r.exit_code, 1) << r.message;
+  EXPECT_NE(
+      r.message.find("cannot append a row to '" + path.string() + "': file too large (EFBIG)"),
+      std::string::npos)
+      << r.message;
+  EXPECT_LE(fs::file_size(path), 10000u);
+
+  const CsvSeries resumed = CsvSeries::resume(path, header, 1e9);
+  const std::string text = test::read_bytes(path);
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text.back(), '\n');
+  const auto rows = static_cast<int>(std::count(text.begin(), text.end(), '\n')) - 1;
+  EXPECT_GT(rows, 100);
+  std::string expected = header + "\n";
+  for (int k = 0; k < rows; ++k) expected += row(k) + "\n";
+  EXPECT_EQ(text, expected);
+
+  const ChildResult again = run_with_file_size_limit(fs::file_size(path), [&] {
+    CsvSeries series = CsvSeries::resume(path, header, 1e9);
+    series.append(row(rows));
+  });
+  EXPECT_EQ(again.exit_code, 1) << again.message;
+  EXPECT_NE(again.message.find("'" + path.string() + "': file too large (EFBIG)"),
+            std::string::npos)
+      << again.message;
+  EXPECT_EQ(test::read_bytes(path), expected);
 }
 
 }  // namespace
