@@ -77,17 +77,19 @@ for target in case_loader mesh_reader mesh_builder; do
     ls build-fuzz/findings/"$target"-* 2>/dev/null || true
     tail -n 60 "build-fuzz/fuzz_$target.log"
   else
-    grep -E "^#[0-9]+.*DONE|stat::number_of_executed_units|stat::average_exec_per_sec" \
-      "build-fuzz/fuzz_$target.log" ||
-      grep -o -E "#[0-9]+: cov.*" "build-fuzz/fuzz_$target.log" | tail -1 || true  # fork mode
+    # The fuzzing process's own final lines (a Gmsh child stopped for memory prints its own
+    # statistics before them).
+    { grep -E "^#[0-9]+.*DONE|stat::number_of_executed_units|stat::average_exec_per_sec" \
+      "build-fuzz/fuzz_$target.log" || true; } | tail -n 3
   fi
 done
 
 # Gmsh runs in load_mesh's child process (src/mesh/gmsh_reader.cpp), with the fuzzer's malloc
 # limit: where counts in a damaged file make Gmsh ask for more than 2 GB, the child stops with
-# an oom- input and the fuzzer goes on (load_mesh reports an InputError). Reported, not failing.
-for f in build-fuzz/findings/mesh_reader-oom-*; do
-  [ -e "$f" ] || continue
-  echo "fuzz_mesh_reader: Gmsh's process asked for more than 2 GB for $f (not failing the run)"
-done
+# an oom- input and the fuzzer goes on (load_mesh reports an InputError). Counted, not failing.
+ooms=$(find build-fuzz/findings -maxdepth 1 -name 'mesh_reader-oom-*' | wc -l)
+if [ "$ooms" -gt 0 ]; then
+  echo "fuzz_mesh_reader: $ooms inputs made Gmsh's process ask for more than 2 GB" \
+    "(build-fuzz/findings/mesh_reader-oom-*; not failing the run)"
+fi
 exit $status
