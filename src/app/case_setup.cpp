@@ -4,10 +4,12 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "cfd/convection_scheme.hpp"
 #include "core/error.hpp"
 #include "coupling/models.hpp"
+#include "coupling/tube_bins.hpp"
 #include "dem/walls_from_mesh.hpp"
 #include "io/contact_history.hpp"
 #include "io/restart.hpp"
@@ -32,6 +34,48 @@ void check_name(const std::string& where, const std::string& key, const std::str
 }
 
 // The gas block as the coupled solver takes it; every mesh patch gets exactly one condition.
+// The tube's patch must be a circle about tube.centre (the angles of Eqs. 34-35 are taken about
+// it), and every bin must hold at least one face of it (a bin without faces has no h).
+void check_tube_geometry(const mesh::Mesh& m, const config::TubeConfig& t, double depth,
+                         const std::string& where) {
+  const mesh::Patch& patch = m.patch(t.patch);
+  double near = INFINITY, far = 0;
+  for (int f = patch.start; f < patch.end(); ++f) {
+    const Vec3& x = m.face_centres[static_cast<std::size_t>(f)];
+    const double r = std::hypot(x[0] - t.centre[0], x[1] - t.centre[1]);
+    near = std::min(near, r);
+    far = std::max(far, r);
+  }
+  // A polygon of n faces inscribed in a circle has its face centres at the same radius; 5%
+  // leaves room for a mesher's uneven faces.
+  if (!(far <= 1.05 * near)) {
+    throw InputError(fmt::format(
+        "{}: tube.centre: [{:g}, {:g}] is not the centre of patch '{}': its faces lie {:.4g} to "
+        "{:.4g} mm from it (a circle about the centre has them all at one distance); give the "
+        "tube's centre as in the mesh",
+        where, t.centre[0], t.centre[1], t.patch, 1e3 * near, 1e3 * far));
+  }
+  const coupling::TubeBins bins(m, t.patch, t.centre, depth, static_cast<int>(t.bins));
+  std::string empty;
+  int n_empty = 0;
+  for (std::size_t b = 0; b < bins.area().size(); ++b) {
+    if (bins.area()[b] > 0) continue;
+    ++n_empty;
+    if (n_empty <= 6) {
+      empty += fmt::format("{}{:g}", empty.empty() ? "" : ", ",
+                           (static_cast<double>(b) + 0.5) * 360.0 / static_cast<double>(t.bins));
+    }
+  }
+  if (n_empty > 0) {
+    throw InputError(fmt::format(
+        "{}: tube.bins: {} bins of {:g} degrees, but {} of them (centred at {}{} degrees) hold no "
+        "face of patch '{}', which has {} faces ({:.3g} degrees apart on average): use fewer "
+        "bins, or a finer mesh on the tube",
+        where, t.bins, 360.0 / static_cast<double>(t.bins), n_empty, empty,
+        n_empty > 6 ? ", ..." : "", t.patch, patch.size, 360.0 / patch.size));
+  }
+}
+
 void prepare_gas(CaseSetup& s, const std::string& where) {
   const auto& c = s.config;
   const config::GasConfig& g = *c.gas;
@@ -135,6 +179,7 @@ void prepare_gas(CaseSetup& s, const std::string& where) {
           where, t.patch, gb->temperature));
     }
     s.tube_temperature = gb->temperature;
+    check_tube_geometry(s.mesh, t, c.particles.diameter, where);
   }
 }
 

@@ -90,6 +90,27 @@ TEST(CaseCheck, TimeStepAboveEq36IsRefused) {
                              "1.361e-06 kg, k_n = 10000 N/m); largest allowed step: 7.331e-06 s");
 }
 
+// A tube centre off the tube's patch: the angles of Eqs. 34-35 would be wrong. The quick
+// case's tube has radius 6 mm about (30, 35) mm; 3 mm off puts its faces 3 to 9 mm away.
+TEST(CaseCheck, TubeCentreOffThePatchIsRefused) {
+  const fs::path f = variant("centre", "centre: [0.030, 0.035]", "centre: [0.033, 0.035]");
+  const std::string e = error_of(f);
+  EXPECT_NE(e.find(f.string() + ": tube.centre: [0.033, 0.035] is not the centre of patch "
+                                "'tube': its faces lie 3 to 8.9"),
+            std::string::npos)
+      << e;
+}
+
+// More bins than a coarse tube mesh can fill: a 2 mm cell on the 12 mm tube gives 18 faces
+// (about 20 degrees apart), so some of 24 bins of 15 degrees hold none and have no h.
+TEST(CaseCheck, TubeBinsWithoutFacesAreRefused) {
+  const fs::path f = variant("bins", "tube_cell_size: 0.001}", "tube_cell_size: 0.002}");
+  const std::string e = error_of(f);
+  EXPECT_NE(e.find(f.string() + ": tube.bins: 24 bins of 15 degrees, but "), std::string::npos)
+      << e;
+  EXPECT_NE(e.find("hold no face of patch 'tube', which has "), std::string::npos) << e;
+}
+
 // A fill region outside the mesh.
 TEST(CaseCheck, FillRegionOutsideMesh) {
   const fs::path f = variant("region", "region: {min: [0.0005, 0.045], max: [0.0595, 0.195]}",
