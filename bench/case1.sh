@@ -42,11 +42,16 @@ awk -v bed="$(realpath "$bed")" '
   END { print "restart:\n  read: " bed }
 ' cases/paper/case1.yaml | sed 's/^name: case1$/name: case1_bench/' > "$case_file"
 
+# OpenMP's waiting: left to the environment. libgomp's default (OMP_WAIT_POLICY unset: spin a
+# while, then sleep) is the fastest on a machine whose cores are free; with another job on the
+# cores, two spinning threads collapse and OMP_WAIT_POLICY=PASSIVE is the one to use (measured
+# in docs/results.md, "Cost"). The machine's load is printed beside the figures.
+echo "== OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-(unset)} GOMP_SPINCOUNT=${GOMP_SPINCOUNT:-(unset)}; load average $(cut -d' ' -f1-3 /proc/loadavg) on $(nproc) cores"
 for t in $threads; do
   out="$work/case1/run_t$t"
   echo "== Case 1, $window s of gas on $t thread(s)"
   set +e
-  OMP_WAIT_POLICY=PASSIVE "$ember" run "$case_file" -o "$out" --overwrite --until "$window" -t "$t" \
+  "$ember" run "$case_file" -o "$out" --overwrite --until "$window" -t "$t" \
     > "$out.log" 2>&1
   code=$?
   set -e
