@@ -16,21 +16,11 @@ namespace fs = std::filesystem;
 
 // Extras of a checkpoint (io/restart.hpp) under /gas and /tube.
 const std::vector<double>& real_of(const io::RestartExtras& e, const std::string& name) {
-  const auto it = e.real.find(name);
-  if (it == e.real.end()) {
-    throw InputError(
-        fmt::format("checkpoint has no dataset '/{}': it was written by a run "
-                    "without gas, or by another version",
-                    name));
-  }
-  return it->second;
+  return e.real_values(name, "",
+                       ": the checkpoint was written by a run without gas, or by another version");
 }
 std::int64_t integer_of(const io::RestartExtras& e, const std::string& name) {
-  const auto it = e.integer.find(name);
-  if (it == e.integer.end() || it->second.size() != 1) {
-    throw InputError(fmt::format("checkpoint has no dataset '/{}'", name));
-  }
-  return it->second.front();
+  return e.integer_values(name, "", "", 1)[0];
 }
 
 const char* const residuals_header =

@@ -63,23 +63,12 @@ CheckpointData read_checkpoint(const std::filesystem::path& path) {
   const RestartExtras& e = d.restart.extras;
   const std::string file = path.string();
   const auto integer = [&](const char* name) {
-    const auto it = e.integer.find(name);
-    if (it == e.integer.end() || it->second.size() != 1) {
-      throw InputError(fmt::format(
-          "{}: not an ember checkpoint (no dataset /{} of one entry): a packed-bed restart "
-          "file is read with restart.read in the case, not resumed",
-          file, name));
-    }
-    return it->second[0];
+    return e.integer_values(name, file,
+                            ": not an ember checkpoint, or a damaged one (a packed-bed restart "
+                            "file is read with restart.read in the case, not resumed)",
+                            1)[0];
   };
-  const auto real = [&](const char* name) {
-    const auto it = e.real.find(name);
-    if (it == e.real.end() || it->second.size() != 1) {
-      throw InputError(
-          fmt::format("{}: checkpoint dataset /{} is missing or not of one entry", file, name));
-    }
-    return it->second[0];
-  };
+  const auto real = [&](const char* name) { return e.real_values(name, file, "", 1)[0]; };
   const std::int64_t version = integer("run_control/checkpoint_version");
   if (version != checkpoint_format_version) {
     throw InputError(

@@ -31,23 +31,9 @@ std::optional<dem::DemSolver::ContactHistories> resume_state_from(const RestartE
                                                                   dem::ParticleStore2& particles,
                                                                   const std::string& file) {
   if (!e.integer.contains("contacts/pair_first")) return std::nullopt;
-  auto integer = [&](const char* name) {
-    const auto it = e.integer.find(name);
-    if (it == e.integer.end()) {
-      throw InputError(fmt::format("{}: dataset /{} is missing", file, name));
-    }
-    return it->second;
-  };
+  auto integer = [&](const char* name) { return e.integer_values(name, file); };
   auto real = [&](const char* name, std::size_t length) {
-    const auto it = e.real.find(name);
-    if (it == e.real.end()) {
-      throw InputError(fmt::format("{}: dataset /{} is missing", file, name));
-    }
-    if (it->second.size() != length) {
-      throw InputError(fmt::format("{}: dataset /{} has {} values, expected {}", file, name,
-                                   it->second.size(), length));
-    }
-    return it->second;
+    return e.real_values(name, file, "", static_cast<std::ptrdiff_t>(length));
   };
   dem::DemSolver::ContactHistories h;
   h.pair_first = integer("contacts/pair_first");

@@ -186,7 +186,37 @@ std::vector<char> restart_image(const std::filesystem::path& path,
   return image;
 }
 
+// One dataset of `map`, or the message of RestartExtras::real_values.
+template <typename Map>
+const typename Map::mapped_type& values_of(const Map& map, const std::string& name,
+                                           const std::string& file, std::string_view why,
+                                           std::ptrdiff_t length) {
+  const std::string where = file.empty() ? "" : file + ": ";
+  const auto it = map.find(name);
+  if (it == map.end()) {
+    throw InputError(fmt::format("{}dataset /{} is missing{}", where, name, why));
+  }
+  if (length >= 0 && it->second.size() != static_cast<std::size_t>(length)) {
+    throw InputError(fmt::format("{}dataset /{} has {} values, expected {}{}", where, name,
+                                 it->second.size(), length, why));
+  }
+  return it->second;
+}
+
 }  // namespace
+
+const std::vector<double>& RestartExtras::real_values(const std::string& name,
+                                                      const std::string& file, std::string_view why,
+                                                      std::ptrdiff_t length) const {
+  return values_of(real, name, file, why, length);
+}
+
+const std::vector<std::int64_t>& RestartExtras::integer_values(const std::string& name,
+                                                               const std::string& file,
+                                                               std::string_view why,
+                                                               std::ptrdiff_t length) const {
+  return values_of(integer, name, file, why, length);
+}
 
 void write_restart(const std::filesystem::path& path, const dem::ParticleStore<2>& particles,
                    const RestartInfo& info, const RestartExtras& extras) {

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "dem/particle_store.hpp"
@@ -34,6 +35,17 @@ struct RestartInfo {
 struct RestartExtras {
   std::map<std::string, std::vector<double>> real;
   std::map<std::string, std::vector<std::int64_t>> integer;
+
+  // The values of dataset `name`, or InputError "<file>: dataset /<name> is missing<why>"
+  // (no "<file>: " when file is empty); with length >= 0 it must hold that many values.
+  [[nodiscard]] const std::vector<double>& real_values(const std::string& name,
+                                                       const std::string& file,
+                                                       std::string_view why = "",
+                                                       std::ptrdiff_t length = -1) const;
+  [[nodiscard]] const std::vector<std::int64_t>& integer_values(const std::string& name,
+                                                                const std::string& file,
+                                                                std::string_view why = "",
+                                                                std::ptrdiff_t length = -1) const;
 
   bool operator==(const RestartExtras&) const = default;
 };

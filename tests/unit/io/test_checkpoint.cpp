@@ -92,9 +92,9 @@ TEST(Checkpoint, RefusesPlainRestartTruncatedAndOtherVersions) {
   write_restart(plain, p, {0.0, 0, "c", ""});
   EXPECT_EQ(message_of(plain),
             plain.string() +
-                ": not an ember checkpoint (no dataset /run_control/checkpoint_version of one "
-                "entry): a packed-bed restart file is read with restart.read in the case, not "
-                "resumed");
+                ": dataset /run_control/checkpoint_version is missing: not an ember checkpoint, "
+                "or a damaged one (a packed-bed restart file is read with restart.read in the "
+                "case, not resumed)");
 
   const fs::path good = checkpoint_path(dir, 7);
   write_checkpoint(good, p, {0.0, 7, "c", ""}, {}, sample_state());
