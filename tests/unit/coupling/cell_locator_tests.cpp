@@ -44,5 +44,46 @@ TEST(CellLocator, MatchesBruteForceOnTheQuickBedMesh) {
   EXPECT_LT(locator.mean_candidates(), 6.0);       // the search stays local
 }
 
+// locate_near (the void fraction's search for a particle's sample points) gives locate()'s cell
+// for points up to a particle radius around a point of a known cell; and the face lines tile
+// the mesh without a gap: a point on a face shared by two cells is in both, one just off it in
+// exactly one (reference: locate() itself, checked against brute force above).
+TEST(CellLocator, NearSearchAgreesAndFacesLeaveNoGap) {
+  const auto mesh =
+      mesh::load_mesh(std::filesystem::path(EMBER_SOURCE_DIR) / "cases/quick/bed_with_tube.geo");
+  const CellLocator locator(mesh, 1.25e-3);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> ux(0.0, 0.06), uy(0.0, 0.2), offset(-5e-4, 5e-4);
+  int tested = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const Vec2 centre{{ux(rng), uy(rng)}};
+    const int home = locator.locate(centre);
+    if (home < 0) continue;
+    const Vec2 p{{centre[0] + offset(rng), centre[1] + offset(rng)}};
+    ASSERT_EQ(locator.locate_near(home, p), locator.locate(p)) << p[0] << " " << p[1];
+    ++tested;
+  }
+  EXPECT_GT(tested, 2500);
+  for (int f = 0; f < mesh.n_internal_faces(); ++f) {
+    const auto nodes = mesh.nodes_of_face(f);
+    const Vec3& a = mesh.points[static_cast<std::size_t>(nodes[0])];
+    const Vec3& b = mesh.points[static_cast<std::size_t>(nodes[1])];
+    const Vec3& s = mesh.face_area_vectors[static_cast<std::size_t>(f)];
+    const double len = mesh.face_areas[static_cast<std::size_t>(f)];
+    const int owner = mesh.owner[static_cast<std::size_t>(f)];
+    const int neighbour = mesh.neighbour[static_cast<std::size_t>(f)];
+    for (double t : {0.25, 0.5, 0.75}) {
+      const Vec2 on{{a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])}};
+      // 1e-9 m off the face, along its normal (out of the owner, into the neighbour).
+      const Vec2 in_owner{{on[0] - 1e-9 * s[0] / len, on[1] - 1e-9 * s[1] / len}};
+      const Vec2 in_neighbour{{on[0] + 1e-9 * s[0] / len, on[1] + 1e-9 * s[1] / len}};
+      EXPECT_TRUE(locator.contains(owner, in_owner)) << f;
+      EXPECT_FALSE(locator.contains(neighbour, in_owner)) << f;
+      EXPECT_TRUE(locator.contains(neighbour, in_neighbour)) << f;
+      EXPECT_FALSE(locator.contains(owner, in_neighbour)) << f;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace ember::coupling

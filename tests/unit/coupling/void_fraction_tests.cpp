@@ -1,5 +1,6 @@
 // Void fraction, Eq. 20 in 2D (cell volume = area x d_p).
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <filesystem>
@@ -46,6 +47,38 @@ TEST(VoidFraction, ConservesParticleVolume) {
   const double expected = 2000 * 4.0 / 3.0 * std::numbers::pi * 0.125e-9;
   EXPECT_NEAR(total, expected, 1e-12 * expected);
   EXPECT_EQ(vf.particles_outside(), 0U);
+}
+
+// The particles are shared out to the cells on threads, in contiguous ranges joined in
+// particle order: 1, 2 and 3 threads give the same shares and void fractions, bit for bit, on a
+// bed above the 2,048 particles from which the loop runs threaded.
+TEST(VoidFraction, SameBitsOnAnyThreadCount) {
+  const auto mesh =
+      mesh::load_mesh(std::filesystem::path(EMBER_SOURCE_DIR) / "cases/quick/bed_with_tube.geo");
+  const CellLocator locator(mesh, 1.25e-3);
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> ux(0.0, 0.06), uy(0.0, 0.2);
+  std::vector<Vec2> centres;
+  while (centres.size() < 5000) {
+    const Vec2 c{{ux(rng), uy(rng)}};
+    if (locator.locate(c) >= 0) centres.push_back(c);
+  }
+  const auto p = particles_at(centres, 0.5e-3);
+  const int threads = omp_get_max_threads();
+  std::vector<VoidFraction> runs;
+  for (int t : {1, 2, 3}) {
+    omp_set_num_threads(t);
+    runs.emplace_back(mesh, locator, VoidFractionSettings{1e-3, 0.3, 16});
+    runs.back().compute(p);
+  }
+  omp_set_num_threads(threads);
+  for (std::size_t k = 1; k < runs.size(); ++k) {
+    EXPECT_EQ(runs[k].shares().offsets, runs[0].shares().offsets);
+    EXPECT_EQ(runs[k].shares().cells, runs[0].shares().cells);
+    EXPECT_EQ(runs[k].shares().weights, runs[0].shares().weights);
+    EXPECT_EQ(runs[k].void_fraction(), runs[0].void_fraction());
+  }
+  EXPECT_GT(runs[0].shares().cells.size(), p.size());  // some particles straddle cells
 }
 
 // A square lattice of spheres of diameter d at spacing s, four periods per 5 mm cell and
