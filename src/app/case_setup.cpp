@@ -155,6 +155,9 @@ void prepare_gas(CaseSetup& s, const std::string& where) {
   s.coupling.dem_steps = static_cast<int>(c.coupling.dem_steps);
   s.coupling.void_fraction = {c.particles.diameter, c.coupling.void_fraction_min,
                               static_cast<int>(c.coupling.sample_points)};
+  s.coupling.gas_at_particle = c.coupling.gas_at_particle == "linear"
+                                   ? coupling::GasAtParticle::linear
+                                   : coupling::GasAtParticle::cell_shares;
   s.coupling.models = {&coupling::drag_model(c.coupling.drag),
                        &coupling::nusselt_model(c.coupling.heat_transfer)};
   s.coupling.gravity = c.gravity;

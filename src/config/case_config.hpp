@@ -123,6 +123,7 @@ struct CouplingConfig {
   std::string heat_transfer;        // registry name: ranz_marshall
   double void_fraction_min = 0.3;   // lower bound of alpha_f
   std::int64_t sample_points = 16;  // per particle, for its share in each cell
+  std::string gas_at_particle;      // cell_shares or linear (coupling/exchange.hpp)
 };
 
 // The immersed tube and its heat transfer coefficient (Eqs. 34-35).

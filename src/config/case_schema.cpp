@@ -550,6 +550,16 @@ std::vector<KeySpec> build_case_schema() {
        .range = interval({1, true}, {1024, true}),
        .default_value = std::int64_t{16},
        .bind = member(&CaseConfig::coupling, &CouplingConfig::sample_points)},
+      {.path = "coupling.gas_at_particle",
+       .type = K::enumeration,
+       .presence = P::defaulted,
+       .description = "the gas a particle sees in the cells it overlaps (by its share of each): "
+                      "cell_shares (their cell values) or linear (each cell's value carried to "
+                      "the particle by its least-squares gradient, clipped to the range of the "
+                      "cell and the cells around its nodes)",
+       .choices = {"cell_shares", "linear"},
+       .default_value = std::string("cell_shares"),
+       .bind = member(&CaseConfig::coupling, &CouplingConfig::gas_at_particle)},
 
       {.path = "tube",
        .type = K::map,

@@ -20,6 +20,10 @@ CoupledSolver::CoupledSolver(const mesh::Mesh& mesh, dem::DemSolver& dem, const 
       locator_(mesh, dem.settings().cell_size),
       void_fraction_(mesh, locator_, settings.void_fraction) {
   if (settings.dem_steps < 1) throw Error("coupling: dem_steps must be at least 1");
+  if (settings.gas_at_particle == GasAtParticle::linear) {
+    gradients_.emplace(mesh,
+                       std::vector<char>(static_cast<std::size_t>(mesh.n_boundary_faces()), 0));
+  }
   const cfd::FluidProperties fluid{gas.gas.density, gas.gas.viscosity};
   flow_ = std::make_unique<cfd::FlowSolver>(mesh, fluid, gas.flow_boundaries, gas.flow);
   turbulence_ = cfd::make_turbulence_model(gas.turbulence, mesh, fluid, gas.turbulence_boundaries,
@@ -86,18 +90,25 @@ void CoupledSolver::exchange_with_particles() {
   const auto nc = static_cast<std::size_t>(mesh_->n_cells());
   reconstruct_gas_velocity();
   dem::ParticleStore2& p = dem_->particles();
-  exchange(*mesh_, void_fraction_.shares(), settings_.models, gas_.gas, settings_.gravity,
-           settings_.void_fraction.depth, gas_velocity_, gas_temperature(),
-           void_fraction_.void_fraction(), p, sources_);
-  // The gas's implicit drag acts on its own cell velocity u: the explicit part takes
-  // beta (u^n - u_seen), so that at u = u^n the gas gets exactly minus the particles' force.
   const auto& u = flow_->velocity();
   cell_velocity_.resize(nc);
-  for (std::size_t c = 0; c < nc; ++c) {
-    cell_velocity_[c] = {{u[c][0], u[c][1]}};
-    sources_.momentum_explicit[c] +=
-        sources_.momentum_implicit[c] * (cell_velocity_[c] - gas_velocity_[c]);
+  for (std::size_t c = 0; c < nc; ++c) cell_velocity_[c] = {{u[c][0], u[c][1]}};
+  if (gradients_) {
+    slopes_.ux.resize(nc);
+    slopes_.uy.resize(nc);
+    for (std::size_t c = 0; c < nc; ++c) {
+      slopes_.ux[c] = gas_velocity_[c][0];
+      slopes_.uy[c] = gas_velocity_[c][1];
+    }
+    slopes_.slope_ux.fit(*mesh_, *gradients_, slopes_.ux);
+    slopes_.slope_uy.fit(*mesh_, *gradients_, slopes_.uy);
+    slopes_.slope_alpha.fit(*mesh_, *gradients_, void_fraction_.void_fraction());
+    slopes_.slope_temperature.fit(*mesh_, *gradients_, gas_temperature());
   }
+  exchange(*mesh_, void_fraction_.shares(), settings_.models, gas_.gas, settings_.gravity,
+           settings_.void_fraction.depth, gas_velocity_, gas_temperature(),
+           void_fraction_.void_fraction(), cell_velocity_, p, sources_,
+           gradients_ ? &slopes_ : nullptr);
   if (!energy_) {
     std::fill(p.external_heat_rate.begin(), p.external_heat_rate.end(), 0.0);
     std::fill(sources_.heat.begin(), sources_.heat.end(), 0.0);

@@ -23,6 +23,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,11 +57,16 @@ struct GasPhase {
   cfd::InletTurbulence initial_turbulence{1e-4, 1e-4};
 };
 
+// How a particle sees the gas of the cells it overlaps (exchange.hpp): their cell values, or
+// those carried linearly to the particle by the cells' gradients.
+enum class GasAtParticle { cell_shares, linear };
+
 struct CouplingSettings {
   int dem_steps = 10;  // DEM steps per gas step
   VoidFractionSettings void_fraction;
   ExchangeModels models;
   Vec2 gravity{};
+  GasAtParticle gas_at_particle = GasAtParticle::cell_shares;
 };
 
 // Totals of the last exchange (step 2), for the balance checks.
@@ -146,6 +152,8 @@ class CoupledSolver {
   ExchangeBalance balance_;
   std::vector<Vec2> gas_velocity_;   // seen by the particles (reconstruct_gas_velocity)
   std::vector<Vec2> cell_velocity_;  // the gas's cell velocity at the exchange
+  std::optional<cfd::LeastSquaresGradient> gradients_;  // for GasAtParticle::linear
+  GasSlopes slopes_;
   std::vector<double> feature_heat_;
   PhaseSeconds seconds_;
 };

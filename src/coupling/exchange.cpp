@@ -8,11 +8,46 @@
 
 namespace ember::coupling {
 
+void LinearCellField::fit(const mesh::Mesh& mesh, const cfd::LeastSquaresGradient& gradients,
+                          std::span<const double> phi) {
+  const auto nc = static_cast<std::size_t>(mesh.n_cells());
+  const int ni = mesh.n_internal_faces();
+  // Boundary faces (used only where a cell has too few neighbours) take the cell's value.
+  std::vector<double> boundary(static_cast<std::size_t>(mesh.n_boundary_faces()));
+  for (int f = ni; f < mesh.n_faces(); ++f) {
+    boundary[static_cast<std::size_t>(f - ni)] = phi[static_cast<std::size_t>(mesh.owner[f])];
+  }
+  gradient.resize(nc);
+  gradients.compute(phi, boundary, gradient);
+  // The range over the cells that share a node with the cell (Kuzmin's vertex-based limiter
+  // stencil): a linear field inside the cell stays within it, as every vertex lies among the
+  // centres of the cells around it.
+  const auto np = static_cast<std::size_t>(mesh.n_points());
+  node_low.assign(np, INFINITY);
+  node_high.assign(np, -INFINITY);
+  for (std::size_t c = 0; c < nc; ++c) {
+    for (int v : mesh.nodes_of_cell(static_cast<int>(c))) {
+      const auto n = static_cast<std::size_t>(v);
+      node_low[n] = std::min(node_low[n], phi[c]);
+      node_high[n] = std::max(node_high[n], phi[c]);
+    }
+  }
+  low.resize(nc);
+  high.resize(nc);
+  for (std::size_t c = 0; c < nc; ++c) {
+    low[c] = high[c] = phi[c];
+    for (int v : mesh.nodes_of_cell(static_cast<int>(c))) {
+      low[c] = std::min(low[c], node_low[static_cast<std::size_t>(v)]);
+      high[c] = std::max(high[c], node_high[static_cast<std::size_t>(v)]);
+    }
+  }
+}
+
 void exchange(const mesh::Mesh& mesh, const CellShares& shares, const ExchangeModels& models,
               const GasProperties& gas, const Vec2& gravity, double depth,
               const std::vector<Vec2>& gas_velocity, const std::vector<double>& gas_temperature,
-              const std::vector<double>& void_fraction, dem::ParticleStore2& p,
-              ExchangeSources& sources) {
+              const std::vector<double>& void_fraction, const std::vector<Vec2>& cell_velocity,
+              dem::ParticleStore2& p, ExchangeSources& sources, const GasSlopes* slopes) {
   if (shares.offsets.size() != p.size() + 1) {
     throw Error(
         "exchange: the cell shares are not of these particles (compute the void fraction "
@@ -41,12 +76,24 @@ void exchange(const mesh::Mesh& mesh, const CellShares& shares, const ExchangeMo
     // The gas at the particle: its cells weighted by its share of each.
     Vec2 u{};
     double alpha = 0, t_gas = 0;
-    for (std::uint32_t k = begin; k < end; ++k) {
-      const auto c = static_cast<std::size_t>(shares.cells[k]);
-      const double w = shares.weights[k];
-      u += w * gas_velocity[c];
-      alpha += w * void_fraction[c];
-      t_gas += w * gas_temperature[c];
+    if (slopes) {
+      const Vec2 x = p.position(static_cast<std::size_t>(i));
+      for (std::uint32_t k = begin; k < end; ++k) {
+        const auto c = static_cast<std::size_t>(shares.cells[k]);
+        const double w = shares.weights[k];
+        u += w * Vec2{{slopes->slope_ux.at(mesh, slopes->ux, c, x),
+                       slopes->slope_uy.at(mesh, slopes->uy, c, x)}};
+        alpha += w * slopes->slope_alpha.at(mesh, void_fraction, c, x);
+        t_gas += w * slopes->slope_temperature.at(mesh, gas_temperature, c, x);
+      }
+    } else {
+      for (std::uint32_t k = begin; k < end; ++k) {
+        const auto c = static_cast<std::size_t>(shares.cells[k]);
+        const double w = shares.weights[k];
+        u += w * gas_velocity[c];
+        alpha += w * void_fraction[c];
+        t_gas += w * gas_temperature[c];
+      }
     }
     const double d = 2 * p.radius[i];
     const Vec2 slip = u - p.velocity(i);
@@ -61,7 +108,7 @@ void exchange(const mesh::Mesh& mesh, const CellShares& shares, const ExchangeMo
     const double q = RanzMarshall::heat_rate(models.nusselt->nusselt(re, prandtl), d,
                                              gas.conductivity, t_gas, p.temperature[i]);
     p.external_heat_rate[i] = q;
-    sources.particle_explicit[i] = beta * p.velocity(i) - buoyancy;
+    sources.particle_explicit[i] = beta * (p.velocity(i) - u) - buoyancy;
     sources.particle_beta[i] = beta;
     sources.particle_heat[i] = q;
   }
@@ -70,7 +117,8 @@ void exchange(const mesh::Mesh& mesh, const CellShares& shares, const ExchangeMo
     for (std::uint32_t k = shares.offsets[i]; k < shares.offsets[i + 1]; ++k) {
       const auto c = static_cast<std::size_t>(shares.cells[k]);
       const double w = shares.weights[k] / (mesh.cell_volumes[c] * depth);
-      sources.momentum_explicit[c] += w * sources.particle_explicit[i];
+      sources.momentum_explicit[c] +=
+          w * (sources.particle_explicit[i] + sources.particle_beta[i] * cell_velocity[c]);
       sources.momentum_implicit[c] += w * sources.particle_beta[i];
       sources.heat[c] -= w * sources.particle_heat[i];
     }

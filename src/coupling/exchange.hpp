@@ -3,18 +3,24 @@
 // and 33), so that Newton's third law and the heat balance hold to round-off.
 //
 // Each particle sees the gas of the cells it overlaps, weighted by its share of each (the
-// void fraction's CellShares, Eq. 20): u_p = sum_c w_c u_c, alpha_p = sum_c w_c alpha_c,
-// T_p = sum_c w_c T_c; its reaction on the gas (Eqs. 30, 33) goes to the same cells with the same
-// weights, so that drag acts where the solids are (a cell that holds a part of a particle but
-// not its centre is not left without drag, which let the gas race along the walls and the tube).
-// The reaction is split for the semi-implicit momentum equation: F_d = beta (u_p - v) with
-// beta = |F_d| / |u_p - v|, and cell c receives explicit w_c (beta v - F_b) / V_c and implicit
-// coefficient w_c beta / V_c (V = cell area x d_p), so that at the gas velocities the particle
-// saw, sum_c V_c (explicit_c - implicit_c u_c) = -(F_d + F_b) exactly.
+// void fraction's CellShares, Eq. 20): u_p = sum_c w_c u_c(x_p), alpha_p = sum_c w_c
+// alpha_c(x_p), T_p = sum_c w_c T_c(x_p), where phi_c(x_p) is the cell value (`cell_shares`) or
+// the cell value carried to the particle's centre by the cell's least-squares gradient and
+// clipped to the range of the cell and the cells around its nodes (`linear`, GasSlopes). Its
+// reaction on the gas (Eqs. 30, 33) goes to the same cells with the same weights, so that drag acts
+// where the solids are (a cell that holds a part of a particle but not its centre is not left
+// without drag, which let the gas race along the walls and the tube). The reaction is split for the
+// semi-implicit momentum equation: F_d = beta (u_p - v) with beta = |F_d| / |u_p - v|; cell c
+// receives the implicit coefficient w_c beta / V_c (V = cell area x d_p) on its velocity and the
+// explicit w_c (beta (v - u_p + u_c^n) - F_b) / V_c, with u_c^n its velocity now, so that at
+// u = u^n the gas gets exactly -(F_d + F_b) of every particle, cell by cell.
 #pragma once
 
+#include <algorithm>
+#include <span>
 #include <vector>
 
+#include "cfd/gradient.hpp"
 #include "coupling/models.hpp"
 #include "coupling/void_fraction.hpp"
 #include "dem/particle_store.hpp"
@@ -33,10 +39,35 @@ struct ExchangeSources {
   std::vector<Vec2> momentum_explicit;    // [N/m3]
   std::vector<double> momentum_implicit;  // [kg/m3/s], multiplies u_cell with a minus sign
   std::vector<double> heat;               // [W/m3], into the gas: -sum q_pf / V (Eq. 33 times c_f)
-  // Each particle's reaction before it is shared out (reused between calls): beta v_p - F_b,
-  // beta and q_pf.
+  // Each particle's reaction before it is shared out (reused between calls): beta (v_p - u_p)
+  // - F_b, beta and q_pf.
   std::vector<Vec2> particle_explicit;
   std::vector<double> particle_beta, particle_heat;
+};
+
+// A cell field carried linearly to a point of a cell: phi_c + grad_c . (x - x_c), clipped to
+// [low_c, high_c], the range of the cell and the cells that share a node with it (no new
+// extrema).
+struct LinearCellField {
+  std::vector<Vec3> gradient;
+  std::vector<double> low, high;
+  std::vector<double> node_low, node_high;  // work space of fit()
+
+  // Fits the gradients (least squares over the face neighbours) and ranges of `phi`.
+  void fit(const mesh::Mesh& mesh, const cfd::LeastSquaresGradient& gradients,
+           std::span<const double> phi);
+  [[nodiscard]] double at(const mesh::Mesh& mesh, std::span<const double> phi, std::size_t c,
+                          const Vec2& x) const {
+    const Vec3& xc = mesh.cell_centres[c];
+    const double v = phi[c] + gradient[c][0] * (x[0] - xc[0]) + gradient[c][1] * (x[1] - xc[1]);
+    return std::clamp(v, low[c], high[c]);
+  }
+};
+
+// The gas fields with their slopes, for the `linear` view of the gas from a particle.
+struct GasSlopes {
+  std::vector<double> ux, uy;  // the gas velocity's components
+  LinearCellField slope_ux, slope_uy, slope_alpha, slope_temperature;
 };
 
 // The laws the exchange uses (rows of the registries in models.hpp).
@@ -46,13 +77,16 @@ struct ExchangeModels {
 };
 
 // Sets every particle's external_force (drag + buoyancy) and external_heat_rate (Eq. 31), and
-// fills `sources` per cell. gas_velocity, gas_temperature, void_fraction are cell fields;
+// fills `sources` per cell. gas_velocity (the one particles see), gas_temperature,
+// void_fraction and cell_velocity (u^n, the momentum equation's unknown now) are cell fields;
 // `shares` the particles' cells and weights (VoidFraction::shares(), of these particles in this
-// order); depth is d_p of Eq. 20.
+// order); depth is d_p of Eq. 20; `slopes` (GasSlopes of the same fields) for the linear view,
+// nullptr for the cell values.
 void exchange(const mesh::Mesh& mesh, const CellShares& shares, const ExchangeModels& models,
               const GasProperties& gas, const Vec2& gravity, double depth,
               const std::vector<Vec2>& gas_velocity, const std::vector<double>& gas_temperature,
-              const std::vector<double>& void_fraction, dem::ParticleStore2& particles,
-              ExchangeSources& sources);
+              const std::vector<double>& void_fraction, const std::vector<Vec2>& cell_velocity,
+              dem::ParticleStore2& particles, ExchangeSources& sources,
+              const GasSlopes* slopes = nullptr);
 
 }  // namespace ember::coupling

@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <numbers>
 
+#include "cfd/gradient.hpp"
 #include "coupling/drag/di_felice.hpp"
 #include "coupling/models.hpp"
 #include "coupling/nusselt/ranz_marshall.hpp"
@@ -107,6 +110,7 @@ TEST(RanzMarshall, HeldParticleHeatsAsLumpedCapacitance) {
 #include <random>
 
 #include "coupling/exchange.hpp"
+#include "mesh/gmsh_reader.hpp"
 #include "mesh/mesh_builder.hpp"
 
 namespace ember::coupling {
@@ -140,25 +144,107 @@ TEST(Exchange, MomentumAndHeatBalanceToRoundOff) {
   // Particles straddle cells (1 mm beads, 5 mm cells): their reactions are shared out.
   VoidFraction vf(mesh, locator, {kD, 0.3, 16});
   vf.compute(p);
-  ExchangeSources sources;
-  exchange(mesh, vf.shares(), ExchangeModels{}, GasProperties{}, {{0, -kG}}, kD, u, temperature,
-           alpha, p, sources);
-  Vec2 on_particles{}, on_gas{};
-  double heat_particles = 0, heat_gas = 0, scale = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    on_particles += Vec2{{p.external_force[0][i], p.external_force[1][i]}};
-    heat_particles += p.external_heat_rate[i];
-    scale += std::abs(p.external_force[1][i]);
+  for (const bool linear : {false, true}) {
+    GasSlopes slopes;
+    if (linear) {
+      const cfd::LeastSquaresGradient gradients(
+          mesh, std::vector<char>(static_cast<std::size_t>(mesh.n_boundary_faces()), 0));
+      for (const Vec2& v : u) {
+        slopes.ux.push_back(v[0]);
+        slopes.uy.push_back(v[1]);
+      }
+      slopes.slope_ux.fit(mesh, gradients, slopes.ux);
+      slopes.slope_uy.fit(mesh, gradients, slopes.uy);
+      slopes.slope_alpha.fit(mesh, gradients, alpha);
+      slopes.slope_temperature.fit(mesh, gradients, temperature);
+    }
+    ExchangeSources sources;
+    exchange(mesh, vf.shares(), ExchangeModels{}, GasProperties{}, {{0, -kG}}, kD, u, temperature,
+             alpha, u, p, sources, linear ? &slopes : nullptr);
+    Vec2 on_particles{}, on_gas{};
+    double heat_particles = 0, heat_gas = 0, scale = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      on_particles += Vec2{{p.external_force[0][i], p.external_force[1][i]}};
+      heat_particles += p.external_heat_rate[i];
+      scale += std::abs(p.external_force[1][i]);
+    }
+    for (std::size_t c = 0; c < nc; ++c) {
+      const double volume = mesh.cell_volumes[c] * kD;
+      on_gas += volume * (sources.momentum_explicit[c] - sources.momentum_implicit[c] * u[c]);
+      heat_gas += volume * sources.heat[c];
+    }
+    EXPECT_NEAR(on_particles[0], -on_gas[0], 1e-12 * scale);
+    EXPECT_NEAR(on_particles[1], -on_gas[1], 1e-12 * scale);
+    EXPECT_NEAR(heat_particles, -heat_gas, 1e-12 * std::abs(heat_particles));
+    EXPECT_GT(std::abs(heat_particles), 0.0);
   }
+}
+
+// The linear view of the gas (coupling.gas_at_particle: linear) carries a linear field to the
+// particle exactly, where the cell values are off by the gradient times the distance to the
+// cell centre: in u = (0.2 + 10 y, 1.0 + 20 x) m/s on the unstructured quick-bed mesh, a held
+// particle's drag is the law's at the exact gas velocity of its centre (least-squares
+// gradients are exact for linear fields, and the clip to the range of the cells around a cell's
+// nodes leaves a linear field alone), for every particle.
+TEST(Exchange, LinearViewCarriesALinearFieldToTheParticle) {
+  const auto mesh =
+      mesh::load_mesh(std::filesystem::path(EMBER_SOURCE_DIR) / "cases/quick/bed_with_tube.geo");
+  const CellLocator locator(mesh, 1.25e-3);
+  const auto nc = static_cast<std::size_t>(mesh.n_cells());
+  const auto exact = [](const Vec2& x) { return Vec2{{0.2 + 10 * x[1], 1.0 + 20 * x[0]}}; };
+  std::vector<Vec2> u(nc);
   for (std::size_t c = 0; c < nc; ++c) {
-    const double volume = mesh.cell_volumes[c] * kD;
-    on_gas += volume * (sources.momentum_explicit[c] - sources.momentum_implicit[c] * u[c]);
-    heat_gas += volume * sources.heat[c];
+    u[c] = exact({{mesh.cell_centres[c][0], mesh.cell_centres[c][1]}});
   }
-  EXPECT_NEAR(on_particles[0], -on_gas[0], 1e-12 * scale);
-  EXPECT_NEAR(on_particles[1], -on_gas[1], 1e-12 * scale);
-  EXPECT_NEAR(heat_particles, -heat_gas, 1e-12 * std::abs(heat_particles));
-  EXPECT_GT(std::abs(heat_particles), 0.0);
+  const std::vector<double> temperature(nc, 300.0), alpha(nc, 0.8);
+  dem::ParticleStore2 p;
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> ux(0.001, 0.059), uy(0.06, 0.199);  // above the tube
+  const double m = dem::sphere_mass(0.5 * kD, kRhoP);
+  for (int k = 0; k < 1000; ++k) {
+    p.add(k, {{ux(rng), uy(rng)}}, 0.5 * kD, m, dem::sphere_inertia(m, 0.5 * kD), m * kCp, 273);
+  }
+  VoidFraction vf(mesh, locator, {kD, 0.3, 16});
+  vf.compute(p);
+  const cfd::LeastSquaresGradient gradients(
+      mesh, std::vector<char>(static_cast<std::size_t>(mesh.n_boundary_faces()), 0));
+  GasSlopes slopes;
+  for (const Vec2& v : u) {
+    slopes.ux.push_back(v[0]);
+    slopes.uy.push_back(v[1]);
+  }
+  slopes.slope_ux.fit(mesh, gradients, slopes.ux);
+  slopes.slope_uy.fit(mesh, gradients, slopes.uy);
+  slopes.slope_alpha.fit(mesh, gradients, alpha);
+  slopes.slope_temperature.fit(mesh, gradients, temperature);
+  const auto error_of = [&](const GasSlopes* s) {
+    ExchangeSources sources;
+    exchange(mesh, vf.shares(), ExchangeModels{}, GasProperties{}, {{0, 0}}, kD, u, temperature,
+             alpha, u, p, sources, s);
+    std::vector<double> error;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Vec2 f = ExchangeModels{}.drag->force(exact(p.position(i)), 0.8, kD, 1.225, 1.72e-5);
+      error.push_back(std::hypot(p.external_force[0][i] - f[0], p.external_force[1][i] - f[1]) /
+                      norm(f));
+    }
+    return error;
+  };
+  const std::vector<double> linear = error_of(&slopes), shares = error_of(nullptr);
+  int exact_count = 0;
+  double worst_linear = 0, worst_shares = 0, mean_shares = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    exact_count += linear[i] < 1e-12;
+    worst_linear = std::max(worst_linear, linear[i]);
+    worst_shares = std::max(worst_shares, shares[i]);
+    mean_shares += shares[i] / static_cast<double>(p.size());
+  }
+  std::printf(
+      "linear view: %d of %zu particles exact, worst relative error %.3g; cell values: "
+      "mean %.3g, worst %.3g\n",
+      exact_count, p.size(), worst_linear, mean_shares, worst_shares);
+  EXPECT_EQ(exact_count, 1000);           // the vertex-based clip leaves a linear field alone
+  EXPECT_GT(mean_shares, 1e-3);           // the cell values are off (cells of 3 mm here)
+  EXPECT_LE(worst_linear, worst_shares);  // a clipped one is no worse than the cell value
 }
 
 }  // namespace
