@@ -38,9 +38,10 @@ std::vector<double> first_column(const fs::path& file) {
   return t;
 }
 
-// 0 to T = 0.1 s of the run phase in one go, and 0 to T/2 (--until 0.05, the checkpoint
-// schedule of the case), stopped, then resumed to T: particles, gas fields, tube statistics and
-// every series are the same bit for bit (docs/run-control.md).
+// 0 to T = 0.1 s of the run phase in one go on one thread, and 0 to T/2 (--until 0.05, the
+// checkpoint schedule of the case), stopped, then resumed to T on two threads: particles, gas
+// fields, tube statistics and every series are the same bit for bit (docs/run-control.md): the
+// whole chain gives the same bits on any thread count.
 TEST(QuickCase, ResumedRunIsBitIdentical) {
   const fs::path dir = test_folder();
   const Result full =
