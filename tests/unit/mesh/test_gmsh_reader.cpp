@@ -282,17 +282,19 @@ TEST(GmshReader, CrashInsideGmshIsAnInputError) {
        {std::pair{"bad_free.msh", "SIGABRT"}, std::pair{"duplicate_node_segv.msh", "SIGSEGV"}}) {
     const std::string message = input_error([&] { (void)load_mesh(crashes / name); });
     EXPECT_THAT(message, HasSubstr((crashes / name).string() + ": Gmsh failed to read the file"));
+    EXPECT_THAT(message, HasSubstr("the file is likely damaged, or not a mesh Gmsh can read"));
 #if defined(__SANITIZE_ADDRESS__)
-    // Under AddressSanitizer the child's sanitizer catches the bad free or the segfault first,
-    // reports it and exits with its own status instead of dying by the signal.
-    (void)signal;
-    EXPECT_THAT(message, HasSubstr("(a sanitizer report, above)"));
-#else
+    // Under AddressSanitizer the child's sanitizer catches the bad free first, reports it and
+    // exits with its own status; the segfault still kills the child (its fatal signals are
+    // reset to their defaults).
+    if (std::string(signal) == "SIGABRT") {
+      EXPECT_THAT(message, HasSubstr("(a sanitizer report, above)"));
+      continue;
+    }
+#endif
     EXPECT_THAT(message,
                 HasSubstr(std::string("Gmsh crashed (its process was killed by ") + signal))
         << "Gmsh 4.8.4 dies by this signal on the file (README.md there); a newer Gmsh may not";
-#endif
-    EXPECT_THAT(message, HasSubstr("the file is likely damaged, or not a mesh Gmsh can read"));
   }
   EXPECT_NO_THROW((void)load_mesh(data_dir / "square.msh"));
 }
