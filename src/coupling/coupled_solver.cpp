@@ -94,16 +94,8 @@ void CoupledSolver::exchange_with_particles() {
   cell_velocity_.resize(nc);
   for (std::size_t c = 0; c < nc; ++c) cell_velocity_[c] = {{u[c][0], u[c][1]}};
   if (gradients_) {
-    slopes_.ux.resize(nc);
-    slopes_.uy.resize(nc);
-    for (std::size_t c = 0; c < nc; ++c) {
-      slopes_.ux[c] = gas_velocity_[c][0];
-      slopes_.uy[c] = gas_velocity_[c][1];
-    }
-    slopes_.slope_ux.fit(*mesh_, *gradients_, slopes_.ux);
-    slopes_.slope_uy.fit(*mesh_, *gradients_, slopes_.uy);
-    slopes_.slope_alpha.fit(*mesh_, *gradients_, void_fraction_.void_fraction());
-    slopes_.slope_temperature.fit(*mesh_, *gradients_, gas_temperature());
+    slopes_.fit(*mesh_, *gradients_, gas_velocity_, void_fraction_.void_fraction(),
+                gas_temperature());
   }
   exchange(*mesh_, void_fraction_.shares(), settings_.models, gas_.gas, settings_.gravity,
            settings_.void_fraction.depth, gas_velocity_, gas_temperature(),

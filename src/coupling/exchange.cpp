@@ -43,6 +43,21 @@ void LinearCellField::fit(const mesh::Mesh& mesh, const cfd::LeastSquaresGradien
   }
 }
 
+void GasSlopes::fit(const mesh::Mesh& mesh, const cfd::LeastSquaresGradient& gradients,
+                    const std::vector<Vec2>& gas_velocity, std::span<const double> void_fraction,
+                    std::span<const double> gas_temperature) {
+  ux.resize(gas_velocity.size());
+  uy.resize(gas_velocity.size());
+  for (std::size_t c = 0; c < gas_velocity.size(); ++c) {
+    ux[c] = gas_velocity[c][0];
+    uy[c] = gas_velocity[c][1];
+  }
+  slope_ux.fit(mesh, gradients, ux);
+  slope_uy.fit(mesh, gradients, uy);
+  slope_alpha.fit(mesh, gradients, void_fraction);
+  slope_temperature.fit(mesh, gradients, gas_temperature);
+}
+
 void exchange(const mesh::Mesh& mesh, const CellShares& shares, const ExchangeModels& models,
               const GasProperties& gas, const Vec2& gravity, double depth,
               const std::vector<Vec2>& gas_velocity, const std::vector<double>& gas_temperature,

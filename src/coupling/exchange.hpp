@@ -68,6 +68,11 @@ struct LinearCellField {
 struct GasSlopes {
   std::vector<double> ux, uy;  // the gas velocity's components
   LinearCellField slope_ux, slope_uy, slope_alpha, slope_temperature;
+
+  // Fits the slopes of the fields exchange() is given.
+  void fit(const mesh::Mesh& mesh, const cfd::LeastSquaresGradient& gradients,
+           const std::vector<Vec2>& gas_velocity, std::span<const double> void_fraction,
+           std::span<const double> gas_temperature);
 };
 
 // The laws the exchange uses (rows of the registries in models.hpp).

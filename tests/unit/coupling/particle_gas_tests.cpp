@@ -209,14 +209,7 @@ TEST(Exchange, LinearViewCarriesALinearFieldToTheParticle) {
   const cfd::LeastSquaresGradient gradients(
       mesh, std::vector<char>(static_cast<std::size_t>(mesh.n_boundary_faces()), 0));
   GasSlopes slopes;
-  for (const Vec2& v : u) {
-    slopes.ux.push_back(v[0]);
-    slopes.uy.push_back(v[1]);
-  }
-  slopes.slope_ux.fit(mesh, gradients, slopes.ux);
-  slopes.slope_uy.fit(mesh, gradients, slopes.uy);
-  slopes.slope_alpha.fit(mesh, gradients, alpha);
-  slopes.slope_temperature.fit(mesh, gradients, temperature);
+  slopes.fit(mesh, gradients, u, alpha, temperature);
   const auto error_of = [&](const GasSlopes* s) {
     ExchangeSources sources;
     exchange(mesh, vf.shares(), ExchangeModels{}, GasProperties{}, {{0, 0}}, kD, u, temperature,

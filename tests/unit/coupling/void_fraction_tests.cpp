@@ -25,6 +25,19 @@ dem::ParticleStore2 particles_at(const std::vector<Vec2>& centres, double r) {
   return p;
 }
 
+// `count` particle centres at random (seed) inside the mesh's cells below height y_max.
+std::vector<Vec2> random_centres(const CellLocator& locator, std::size_t count, unsigned seed,
+                                 double y_max) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> ux(0.0, 0.06), uy(0.0, y_max);
+  std::vector<Vec2> centres;
+  while (centres.size() < count) {
+    const Vec2 c{{ux(rng), uy(rng)}};
+    if (locator.locate(c) >= 0) centres.push_back(c);
+  }
+  return centres;
+}
+
 // The particles' volume is conserved exactly: the sum over cells of solids volume equals the
 // particles' total volume, for a random bed on the unstructured quick-bed mesh (cells of 1-3 mm
 // around 1 mm particles, many straddling several cells, some pressed against walls).
@@ -32,14 +45,7 @@ TEST(VoidFraction, ConservesParticleVolume) {
   const auto mesh =
       mesh::load_mesh(std::filesystem::path(EMBER_SOURCE_DIR) / "cases/quick/bed_with_tube.geo");
   const CellLocator locator(mesh, 1.25e-3);
-  std::mt19937_64 rng(9);
-  std::uniform_real_distribution<double> ux(0.0, 0.06), uy(0.0, 0.1);
-  std::vector<Vec2> centres;
-  while (centres.size() < 2000) {
-    const Vec2 c{{ux(rng), uy(rng)}};
-    if (locator.locate(c) >= 0) centres.push_back(c);
-  }
-  const auto p = particles_at(centres, 0.5e-3);
+  const auto p = particles_at(random_centres(locator, 2000, 9, 0.1), 0.5e-3);
   VoidFraction vf(mesh, locator, {1e-3, 0.3, 16});
   vf.compute(p);
   double total = 0;
@@ -56,14 +62,7 @@ TEST(VoidFraction, SameBitsOnAnyThreadCount) {
   const auto mesh =
       mesh::load_mesh(std::filesystem::path(EMBER_SOURCE_DIR) / "cases/quick/bed_with_tube.geo");
   const CellLocator locator(mesh, 1.25e-3);
-  std::mt19937_64 rng(21);
-  std::uniform_real_distribution<double> ux(0.0, 0.06), uy(0.0, 0.2);
-  std::vector<Vec2> centres;
-  while (centres.size() < 5000) {
-    const Vec2 c{{ux(rng), uy(rng)}};
-    if (locator.locate(c) >= 0) centres.push_back(c);
-  }
-  const auto p = particles_at(centres, 0.5e-3);
+  const auto p = particles_at(random_centres(locator, 5000, 21, 0.2), 0.5e-3);
   const int threads = omp_get_max_threads();
   std::vector<VoidFraction> runs;
   for (int t : {1, 2, 3}) {
