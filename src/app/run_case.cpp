@@ -297,10 +297,12 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
   const std::int64_t checkpoint_every =
       c.checkpoint.interval > 0 ? std::max(n, whole(c.checkpoint.interval)) : 0;
   const std::int64_t log_every = std::max(n, whole(c.run.end_time / 20));
-  // Whether step k is the first at or after a multiple of `every`.
-  const auto reached = [n](std::int64_t k, std::int64_t every) {
-    return every > 0 && k / every != (k - n) / every;
+  // Whether step k, taken in strides of `stride` steps, is the first at or after a multiple of
+  // `every`.
+  const auto crossed = [](std::int64_t k, std::int64_t every, std::int64_t stride) {
+    return every > 0 && k / every != (k - stride) / every;
   };
+  const auto reached = [&](std::int64_t k, std::int64_t every) { return crossed(k, every, n); };
   const mesh::BoundingBox& box = setup.mesh.bounding_box();
   std::optional<GasRun> gas;
   const auto capture = [&]() {
@@ -341,9 +343,7 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
             snapshots.maybe_write(solver.time(), dt);
             const Request q = control.poll(true);
             const std::int64_t k = solver.step_count();
-            const bool scheduled =
-                checkpoint_every > 0 &&
-                k / checkpoint_every != (k - settle_check_every) / checkpoint_every;
+            const bool scheduled = crossed(k, checkpoint_every, settle_check_every);
             if (q != Request::none || scheduled) {
               // A checkpoint of the fill: resumed, the settling goes on from this check.
               state.filling = true;
