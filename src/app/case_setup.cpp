@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "cfd/convection_scheme.hpp"
+#include "cfd/linear_solver.hpp"
 #include "core/error.hpp"
 #include "coupling/models.hpp"
 #include "coupling/tube_bins.hpp"
@@ -82,6 +83,8 @@ void prepare_gas(CaseSetup& s, const std::string& where) {
   check_name(where, "gas.turbulence", g.turbulence, cfd::turbulence_model_names());
   check_name(where, "gas.convection", g.convection, cfd::convection_scheme_names());
   check_name(where, "gas.energy_convection", g.energy_convection, cfd::convection_scheme_names());
+  check_name(where, "gas.pressure_solver", g.pressure_solver, cfd::linear_solver_names());
+  check_name(where, "gas.momentum_solver", g.momentum_solver, cfd::linear_solver_names());
   std::vector<std::string> drags, nusselts;
   for (const auto& m : coupling::drag_models) drags.emplace_back(m.name);
   for (const auto& m : coupling::nusselt_models) nusselts.emplace_back(m.name);
@@ -98,12 +101,12 @@ void prepare_gas(CaseSetup& s, const std::string& where) {
   gas.initial_temperature = g.initial_temperature;
   gas.flow.convection = g.convection;
   gas.flow.velocity_relaxation = g.velocity_relaxation;
-  gas.flow.momentum_solver = {"bicgstab_diagonal", g.momentum_tolerance, 1000};
-  gas.flow.pressure_solver = {"cg_lagged_cholesky", g.pressure_tolerance, 4000};
-  gas.turbulence_settings.solver = {"bicgstab_diagonal", g.momentum_tolerance, 1000};
+  gas.flow.momentum_solver = {g.momentum_solver, g.momentum_tolerance, 1000};
+  gas.flow.pressure_solver = {g.pressure_solver, g.pressure_tolerance, 4000};
+  gas.turbulence_settings.solver = {g.momentum_solver, g.momentum_tolerance, 1000};
   gas.turbulence_settings.relaxation = 1.0;  // transient: the time term bounds the update
   gas.energy_settings = {
-      g.energy_convection, {"bicgstab_diagonal", g.momentum_tolerance, 1000}, 1.0, "energy"};
+      g.energy_convection, {g.momentum_solver, g.momentum_tolerance, 1000}, 1.0, "energy"};
 
   for (const std::string& patch : s.mesh.patch_names()) {
     const auto it = std::find_if(g.boundaries.begin(), g.boundaries.end(),

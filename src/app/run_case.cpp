@@ -70,37 +70,26 @@ std::shared_ptr<spdlog::logger> make_logger(const fs::path& folder, bool append)
 // A stop request while the bed is being filled, after its checkpoint.
 struct StopWhileFilling {};
 
-// The first line where two texts differ, for the mismatch message.
-std::string first_difference(const std::string& a, const std::string& b) {
-  std::istringstream sa(a), sb(b);
-  std::string la, lb;
-  for (int line = 1;; ++line) {
-    const bool ha = static_cast<bool>(std::getline(sa, la));
-    const bool hb = static_cast<bool>(std::getline(sb, lb));
-    if (!ha && !hb) return "";
-    if (!ha) la = "(end)";
-    if (!hb) lb = "(end)";
-    if (la != lb) {
-      return fmt::format("line {} of the resolved case: checkpoint '{}', case '{}'", line, la, lb);
-    }
-  }
-}
-
-void check_checkpoint_matches(const io::CheckpointData& ck, const config::CaseConfig& c,
-                              const fs::path& file) {
+// The checkpoint's case against this one; the lines of keys added to ember since it was
+// written (they take their defaults), for the log.
+std::vector<std::string> check_checkpoint_matches(const io::CheckpointData& ck,
+                                                  const config::CaseConfig& c,
+                                                  const fs::path& file) {
   if (ck.restart.info.case_name != c.name) {
     throw InputError(fmt::format(
         "{}: checkpoint of case '{}', not of case '{}' ({}); resume a checkpoint with the case "
         "that wrote it",
         file.string(), ck.restart.info.case_name, c.name, c.file.string()));
   }
-  const std::string text = config::resolved_yaml(c);
-  if (ck.restart.info.case_text != text) {
+  const config::ResolvedCaseComparison same =
+      config::compare_resolved(ck.restart.info.case_text, config::resolved_yaml(c));
+  if (same.mismatch) {
     throw InputError(fmt::format(
         "{}: checkpoint written from another version of case '{}' ({}): {}; a resumed run "
         "must use the case that wrote the checkpoint (start a new run to change it)",
-        file.string(), c.name, c.file.string(), first_difference(ck.restart.info.case_text, text)));
+        file.string(), c.name, c.file.string(), *same.mismatch));
   }
+  return same.added;
 }
 
 // What is wrong with the particles, or nothing: a non-finite or too fast velocity, or a
@@ -208,9 +197,10 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
   const auto& c = setup.config;
   const bool resuming = !options.restart.empty();
   std::optional<io::CheckpointData> ck;
+  std::vector<std::string> added_keys;
   if (resuming) {
     ck = io::read_checkpoint(options.restart);
-    check_checkpoint_matches(*ck, c, options.restart);
+    added_keys = check_checkpoint_matches(*ck, c, options.restart);
   }
   // A checkpoint written while filling resumes the fill; any other, the run phase.
   const bool resume_fill = resuming && ck->state.filling;
@@ -221,6 +211,10 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
   log->info("ember run {} -> {} ({} threads)", c.file.string(), out.string(),
             omp_get_max_threads());
   log->info("resolved case:\n{}", config::resolved_yaml(c));
+  for (const std::string& line : added_keys) {
+    log->info("the checkpoint's case predates key '{}' of this ember: its default is used",
+              line.substr(line.find_first_not_of(' ')));
+  }
   log->info("mesh {}: {} cells, {} wall segments", c.mesh.file.string(), setup.mesh.n_cells(),
             setup.walls.segments.size());
 

@@ -8,8 +8,9 @@
 //   direct_lu          sparse LU (COLAMD ordering; any matrix)
 //   cg_lagged_cholesky conjugate gradient preconditioned by the LDL^T factors of an earlier
 //                      matrix, renewed when CG slows down (transient pressure; symmetric)
-// Usage (YAML, when the case file grows a solver block):
-//   pressure_solver: {type: cg_ic, tolerance: 1.0e-8, max_iterations: 1000}
+// Usage (case file, docs/case-file.md):
+//   gas: {pressure_solver: direct_ldlt, pressure_tolerance: 1.0e-8,
+//         momentum_solver: bicgstab_diagonal, momentum_tolerance: 1.0e-8}
 // The tolerance is relative: |b - A x|_2 <= tolerance |b|_2 (Eigen's criterion; the direct
 // solvers check it too and report one iteration).
 // Limitations: no algebraic multigrid yet (the interface leaves room for one).

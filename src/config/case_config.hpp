@@ -111,8 +111,10 @@ struct GasConfig {
   double velocity_relaxation = 1.0;
   double momentum_tolerance = 1e-8;  // relative residual of the linear solvers
   double pressure_tolerance = 1e-8;
-  bool energy = true;   // solve Eq. 23
-  bool gravity = true;  // alpha rho_f g in Eq. 19
+  std::string pressure_solver;  // linear solver registry name (cfd/linear_solver.hpp)
+  std::string momentum_solver;  // the same, for momentum, k, epsilon and energy
+  bool energy = true;           // solve Eq. 23
+  bool gravity = true;          // alpha rho_f g in Eq. 19
   std::vector<GasBoundaryConfig> boundaries;
 };
 
@@ -162,5 +164,16 @@ CaseConfig load_case(const std::filesystem::path& file);
 // The case with every default filled in, as YAML text (for the run log). load_case() of this text
 // gives the same case back.
 std::string resolved_yaml(const CaseConfig& config);
+
+// How the resolved case a checkpoint was written with (`written`) compares with the resolved
+// case now (`now`, the same file loaded by this version of ember). Keys that this version knows
+// and the writer did not appear in `now` only, at their defaults: they are `added` (their lines),
+// and the cases still match. Any other difference is `mismatch`: "line N of the resolved case:
+// checkpoint '...', case '...'" at the first one.
+struct ResolvedCaseComparison {
+  std::vector<std::string> added;
+  std::optional<std::string> mismatch;
+};
+ResolvedCaseComparison compare_resolved(const std::string& written, const std::string& now);
 
 }  // namespace ember::config

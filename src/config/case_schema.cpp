@@ -444,6 +444,22 @@ std::vector<KeySpec> build_case_schema() {
        .range = greater_than(0),
        .default_value = 1e-8,
        .bind = member(&CaseConfig::gas, &GasConfig::pressure_tolerance)},
+      {.path = "gas.pressure_solver",
+       .type = K::string,
+       .presence = P::defaulted,
+       .description = "linear solver of the pressure equation (registry name: direct_ldlt, "
+                      "cg_lagged_cholesky, cg_diagonal, ...; docs/cfd.md). direct_ldlt is the "
+                      "fastest measured on the coupled beds, whose pressure matrix changes with "
+                      "the void fraction every step",
+       .default_value = std::string("direct_ldlt"),
+       .bind = member(&CaseConfig::gas, &GasConfig::pressure_solver)},
+      {.path = "gas.momentum_solver",
+       .type = K::string,
+       .presence = P::defaulted,
+       .description = "linear solver of the momentum, k, epsilon and energy equations "
+                      "(registry name: bicgstab_diagonal, bicgstab_ilu, direct_lu, ...)",
+       .default_value = std::string("bicgstab_diagonal"),
+       .bind = member(&CaseConfig::gas, &GasConfig::momentum_solver)},
       {.path = "gas.energy",
        .type = K::boolean,
        .presence = P::defaulted,

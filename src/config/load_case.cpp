@@ -592,4 +592,63 @@ std::string resolved_yaml(const CaseConfig& config) {
   return std::string(out.c_str()) + "\n";
 }
 
+namespace {
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// "  key: value" -> "  key" (indentation kept: it is the nesting); "" for any other line (list
+// items, block headers without a value).
+std::string scalar_key(const std::string& line) {
+  const auto colon = line.find(": ");
+  const auto first = line.find_first_not_of(' ');
+  if (colon == std::string::npos || first == std::string::npos || line[first] == '-') return "";
+  return line.substr(0, colon);
+}
+
+std::size_t indent_of(const std::string& line) {
+  const auto first = line.find_first_not_of(' ');
+  return first == std::string::npos ? line.size() : first;
+}
+
+// Whether `key` is a key of lines[from...] before its block ends (a line indented less).
+bool in_rest_of_block(const std::vector<std::string>& lines, std::size_t from,
+                      const std::string& key) {
+  const std::size_t indent = indent_of(key);
+  for (std::size_t k = from; k < lines.size() && indent_of(lines[k]) >= indent; ++k) {
+    if (scalar_key(lines[k]) == key) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+ResolvedCaseComparison compare_resolved(const std::string& written, const std::string& now) {
+  const std::vector<std::string> a = lines_of(written);
+  const std::vector<std::string> b = lines_of(now);
+  ResolvedCaseComparison result;
+  std::size_t i = 0, j = 0;
+  while (i < a.size() || j < b.size()) {
+    if (i < a.size() && j < b.size() && a[i] == b[j]) {
+      ++i, ++j;
+      continue;
+    }
+    // A key the writer did not have: a scalar line of `now` whose key the rest of the block in
+    // `written` does not hold (the same key with another value is a change, not an addition).
+    const std::string key = j < b.size() ? scalar_key(b[j]) : "";
+    if (!key.empty() && !in_rest_of_block(a, i, key)) {
+      result.added.push_back(b[j++]);
+      continue;
+    }
+    result.mismatch = fmt::format("line {} of the resolved case: checkpoint '{}', case '{}'", i + 1,
+                                  i < a.size() ? a[i] : "(end)", j < b.size() ? b[j] : "(end)");
+    break;
+  }
+  return result;
+}
+
 }  // namespace ember::config

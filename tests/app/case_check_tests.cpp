@@ -111,6 +111,18 @@ TEST(CaseCheck, TubeBinsWithoutFacesAreRefused) {
   EXPECT_NE(e.find("hold no face of patch 'tube', which has "), std::string::npos) << e;
 }
 
+// A linear solver that the registry (cfd/linear_solver.cpp) does not have: the key, the name
+// and every valid name.
+TEST(CaseCheck, UnknownLinearSolverIsRefused) {
+  const fs::path f =
+      variant("solver", "gas:                             # air, Table 1 of the paper\n",
+              "gas:\n  pressure_solver: gamg\n");
+  EXPECT_EQ(error_of(f), f.string() +
+                             ": gas.pressure_solver: unknown name 'gamg'; allowed: bicgstab_ilu, "
+                             "bicgstab_diagonal, cg_ic, cg_diagonal, direct_ldlt, direct_lu, "
+                             "cg_lagged_cholesky");
+}
+
 // A fill region outside the mesh.
 TEST(CaseCheck, FillRegionOutsideMesh) {
   const fs::path f = variant("region", "region: {min: [0.0005, 0.045], max: [0.0595, 0.195]}",

@@ -1,5 +1,6 @@
 // load_case(): values and defaults of valid cases, and the exact message of each kind of mistake.
 // Every mistake has its own file in data/, named after it, with a comment saying what is wrong.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -13,6 +14,7 @@ namespace ember::config {
 namespace {
 
 namespace fs = std::filesystem;
+using ::testing::HasSubstr;
 
 const fs::path data_dir = fs::path(EMBER_SOURCE_DIR) / "tests/unit/config/data";
 
@@ -183,9 +185,10 @@ TEST(ConfigErrors, MisspeltKey) {
 
 // An unknown key with no near name gets the list of allowed keys.
 TEST(ConfigErrors, UnknownKeyWithoutNearName) {
-  expect_error("unknown_key.yaml",
-               "17: unknown key 'foo'; allowed keys: name, dimension, mesh, walls, gravity, "
-               "particles, contact, dem, fill, restart, run, output, checkpoint, gas, coupling, tube");
+  expect_error(
+      "unknown_key.yaml",
+      "17: unknown key 'foo'; allowed keys: name, dimension, mesh, walls, gravity, "
+      "particles, contact, dem, fill, restart, run, output, checkpoint, gas, coupling, tube");
 }
 
 // A required key left out: the line is the parent map's.
@@ -363,6 +366,37 @@ TEST(ConfigErrors, TaggedNumber) {
 // A Gmsh parameter that is not a number.
 TEST(ConfigErrors, ParameterNotNumber) {
   expect_error("bad_parameter.yaml", "5: mesh.parameters.tube_y: expected a number, got 'high'");
+}
+
+// A checkpoint's resolved case against today's: keys an older ember did not know are additions
+// (they hold their defaults), any other change is a mismatch named by its line.
+TEST(ConfigLoad, ResolvedCasesDifferOnlyByAddedKeysStillMatch) {
+  const std::string now = resolved_yaml(load_case(data("gas_boundaries.yaml")));
+  // The same text without gas.pressure_solver: what an ember without that key wrote.
+  std::string older = now;
+  const auto at = older.find("  pressure_solver: ");
+  ASSERT_NE(at, std::string::npos);
+  older.erase(at, older.find('\n', at) + 1 - at);
+  const ResolvedCaseComparison added = compare_resolved(older, now);
+  EXPECT_FALSE(added.mismatch) << *added.mismatch;
+  ASSERT_EQ(added.added.size(), 1u);
+  EXPECT_EQ(added.added[0], "  pressure_solver: \"direct_ldlt\"");
+  EXPECT_TRUE(compare_resolved(now, now).added.empty());
+
+  // A value changed: refused, with the line, even though the key is there in both.
+  std::string changed = now;
+  const auto energy = changed.find("  energy: true");
+  ASSERT_NE(energy, std::string::npos);
+  changed.replace(energy, 14, "  energy: false");
+  const ResolvedCaseComparison c = compare_resolved(changed, now);
+  ASSERT_TRUE(c.mismatch);
+  EXPECT_THAT(*c.mismatch, HasSubstr("checkpoint '  energy: false', case '  energy: true'"));
+  // A key the checkpoint has and this case lacks is not an addition either.
+  const ResolvedCaseComparison r = compare_resolved(now, older);
+  ASSERT_TRUE(r.mismatch);
+  EXPECT_THAT(
+      *r.mismatch,
+      HasSubstr("checkpoint '  pressure_solver: \"direct_ldlt\"', case '  momentum_solver: "));
 }
 
 }  // namespace
