@@ -157,7 +157,8 @@ void prepare_gas(CaseSetup& s, const std::string& where) {
 
   s.coupling.dem_steps = static_cast<int>(c.coupling.dem_steps);
   s.coupling.void_fraction = {c.particles.diameter, c.coupling.void_fraction_min,
-                              static_cast<int>(c.coupling.sample_points)};
+                              static_cast<int>(c.coupling.sample_points),
+                              c.coupling.smoothing_width};
   s.coupling.gas_at_particle = c.coupling.gas_at_particle == "linear"
                                    ? coupling::GasAtParticle::linear
                                    : coupling::GasAtParticle::cell_shares;

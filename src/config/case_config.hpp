@@ -125,6 +125,7 @@ struct CouplingConfig {
   std::string heat_transfer;        // registry name: ranz_marshall
   double void_fraction_min = 0.3;   // lower bound of alpha_f
   std::int64_t sample_points = 16;  // per particle, for its share in each cell
+  double smoothing_width = 0;       // [m], 0: no smoothing (coupling/smoothing.hpp)
   std::string gas_at_particle;      // cell_shares or linear (coupling/exchange.hpp)
 };
 

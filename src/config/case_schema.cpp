@@ -566,6 +566,17 @@ std::vector<KeySpec> build_case_schema() {
        .range = interval({1, true}, {1024, true}),
        .default_value = std::int64_t{16},
        .bind = member(&CaseConfig::coupling, &CouplingConfig::sample_points)},
+      {.path = "coupling.smoothing_width",
+       .type = K::number,
+       .presence = P::defaulted,
+       .description = "width (standard deviation along x and along y) of the diffusion kernel "
+                      "that spreads the solids fraction and the particles' reactions on the gas "
+                      "(Sun & Xiao 2015; docs/coupling.md) [m]; 0: none, each cell holds the "
+                      "shares of the particles that overlap it. About 2 d_p lets cells smaller "
+                      "than a particle keep a meaningful void fraction",
+       .range = at_least(0),
+       .default_value = 0.0,
+       .bind = member(&CaseConfig::coupling, &CouplingConfig::smoothing_width)},
       {.path = "coupling.gas_at_particle",
        .type = K::enumeration,
        .presence = P::defaulted,

@@ -105,6 +105,7 @@ void CoupledSolver::exchange_with_particles() {
     std::fill(p.external_heat_rate.begin(), p.external_heat_rate.end(), 0.0);
     std::fill(sources_.heat.begin(), sources_.heat.end(), 0.0);
   }
+  if (CellSmoothing* smoothing = void_fraction_.smoothing()) smooth_sources(*smoothing);
   // The totals, in a fixed order (deterministic).
   balance_ = {};
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -119,6 +120,27 @@ void CoupledSolver::exchange_with_particles() {
                                        sources_.momentum_implicit[c] * cell_velocity_[c]);
     balance_.heat_to_gas += volume * sources_.heat[c];
   }
+}
+
+// The reactions spread with the solids fraction's kernel (Sun & Xiao 2015): the net force at
+// u^n, S_explicit - beta u^n, and the heat are smoothed (their sums over the cells are kept to
+// round-off); beta stays where the particles are, as the implicit part of the linearisation
+// about u^n, so the force on the gas at u^n is the smoothed one.
+void CoupledSolver::smooth_sources(CellSmoothing& smoothing) {
+  const auto nc = static_cast<std::size_t>(mesh_->n_cells());
+  scratch_.resize(nc);
+  for (int k = 0; k < 2; ++k) {
+    for (std::size_t c = 0; c < nc; ++c) {
+      scratch_[c] =
+          sources_.momentum_explicit[c][k] - sources_.momentum_implicit[c] * cell_velocity_[c][k];
+    }
+    smoothing.smooth(scratch_);
+    for (std::size_t c = 0; c < nc; ++c) {
+      sources_.momentum_explicit[c][k] =
+          scratch_[c] + sources_.momentum_implicit[c] * cell_velocity_[c][k];
+    }
+  }
+  smoothing.smooth(sources_.heat);
 }
 
 void CoupledSolver::advance_gas() {

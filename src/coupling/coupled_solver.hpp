@@ -135,6 +135,7 @@ class CoupledSolver {
  private:
   void reconstruct_gas_velocity();
   void exchange_with_particles();
+  void smooth_sources(CellSmoothing& smoothing);
   void advance_gas();
 
   const mesh::Mesh* mesh_;
@@ -152,6 +153,7 @@ class CoupledSolver {
   ExchangeBalance balance_;
   std::vector<Vec2> gas_velocity_;   // seen by the particles (reconstruct_gas_velocity)
   std::vector<Vec2> cell_velocity_;  // the gas's cell velocity at the exchange
+  std::vector<double> scratch_;      // one component of a field being smoothed
   std::optional<cfd::LeastSquaresGradient> gradients_;  // for GasAtParticle::linear
   GasSlopes slopes_;
   std::vector<double> feature_heat_;

@@ -15,6 +15,9 @@ VoidFraction::VoidFraction(const mesh::Mesh& mesh, const CellLocator& locator,
     : mesh_(mesh), locator_(locator), settings_(settings) {
   if (!(settings_.depth > 0)) throw Error("void fraction: the cell depth d_p must be positive");
   if (settings_.sample_points < 1) throw Error("void fraction: at least one sample point");
+  if (settings_.smoothing_width > 0) {
+    smoothing_ = std::make_unique<CellSmoothing>(mesh, settings_.smoothing_width);
+  }
   // Vogel's spiral: point k at radius sqrt((k + 1/2) / N), angle k times the golden angle; each
   // stands for an equal area of the disk.
   const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
@@ -91,6 +94,13 @@ void VoidFraction::compute(const dem::ParticleStore2& p) {
     for (std::uint32_t k = shares_.offsets[i]; k < shares_.offsets[i + 1]; ++k) {
       solids_volume_[static_cast<std::size_t>(shares_.cells[k])] += shares_.weights[k] * volume;
     }
+  }
+  if (smoothing_) {
+    // The solids fraction is the density that diffuses; back to volumes after.
+    const double depth = settings_.depth;
+    for (int c = 0; c < mesh_.n_cells(); ++c) solids_volume_[c] /= mesh_.cell_volumes[c] * depth;
+    smoothing_->smooth(solids_volume_);
+    for (int c = 0; c < mesh_.n_cells(); ++c) solids_volume_[c] *= mesh_.cell_volumes[c] * depth;
   }
   for (int c = 0; c < mesh_.n_cells(); ++c) {
     void_fraction_[static_cast<std::size_t>(c)] =

@@ -8,14 +8,19 @@
 //
 // Usage: VoidFraction vf(mesh, locator, {d_p, 0.3, 16}); vf.compute(particles);
 // Threaded over particles (the same result on any number of threads).
+// With settings.smoothing_width > 0 the solids fraction is then smoothed by diffusion over that
+// width (coupling/smoothing.hpp), still conserving the solids volume to round-off; the shares
+// (where each particle's reaction goes before its own smoothing) stay the overlap shares.
 // Limitations: the share is exact in the limit of many sample points (16 give the
 // cell shares to a few percent of a particle for cells larger than a particle).
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "coupling/cell_locator.hpp"
+#include "coupling/smoothing.hpp"
 #include "dem/particle_store.hpp"
 #include "mesh/mesh.hpp"
 
@@ -36,6 +41,9 @@ struct VoidFractionSettings {
   double depth = 0;        // d_p: the depth of the 2D cells (Eq. 20) [m]
   double minimum = 0.3;    // lower bound of alpha_f, keeps the drag correlations finite
   int sample_points = 16;  // per particle
+  // Width (standard deviation per direction) of the diffusion kernel the solids fraction is
+  // smoothed with (coupling/smoothing.hpp) [m]; 0: none, each cell holds its shares only.
+  double smoothing_width = 0;
 };
 
 class VoidFraction {
@@ -44,7 +52,8 @@ class VoidFraction {
 
   void compute(const dem::ParticleStore2& particles);
 
-  // Solids volume in each cell [m^3] (sums to the particles' volume).
+  // Solids volume in each cell [m^3] (sums to the particles' volume), smoothed if the settings
+  // ask for it.
   [[nodiscard]] const std::vector<double>& solids_volume() const { return solids_volume_; }
   // 1 - solids volume / (area d_p), bounded below by settings.minimum.
   [[nodiscard]] const std::vector<double>& void_fraction() const { return void_fraction_; }
@@ -53,6 +62,8 @@ class VoidFraction {
   [[nodiscard]] const CellShares& shares() const { return shares_; }
   // Particles whose centre lies outside the mesh in the last compute() (not counted).
   [[nodiscard]] std::size_t particles_outside() const { return outside_; }
+  // The smoothing of the solids fraction, for the exchange's fields to share; null if none.
+  [[nodiscard]] CellSmoothing* smoothing() { return smoothing_.get(); }
 
  private:
   // One thread's particles: their cells and weights in order, the count of each.
@@ -70,6 +81,7 @@ class VoidFraction {
   VoidFractionSettings settings_;
   std::vector<Vec2> samples_;  // on the unit circle's disk
   std::vector<double> solids_volume_, void_fraction_;
+  std::unique_ptr<CellSmoothing> smoothing_;  // a pointer: the factors do not move
   CellShares shares_;
   std::size_t outside_ = 0;
 };

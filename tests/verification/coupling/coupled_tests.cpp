@@ -309,14 +309,15 @@ TEST(CoupledFluidization, PressureDropRisesThenLevelsAtTheBedWeight) {
 // left wall at 373 K for the gas (fixed temperature) and for the particles (Eqs. 16-17). Two
 // held columns of particles lean on the hot wall and on each other (conduction wall-particle and
 // particle-particle), and 56 free particles fall through the rising gas (the void fraction moves:
-// d(alpha)/dt in Eqs. 18 and 23). 0.05 s, 250 gas steps.
+// d(alpha)/dt in Eqs. 18 and 23). 0.05 s, 250 gas steps. With a smoothing width, the solids
+// fraction and the reactions are spread by diffusion over it (coupling/smoothing.hpp).
 struct HotWallBox {
   static constexpr double kWidth = 0.02, kHeight = 0.04, kHot = 373, kCold = 273, kU = 0.5;
   mesh::Mesh mesh = mesh::make_rectangle_mesh(8, 16, kWidth, kHeight);
   std::unique_ptr<dem::DemSolver> dem;
   std::unique_ptr<CoupledSolver> solver;
 
-  HotWallBox() {
+  explicit HotWallBox(double smoothing_width = 0) {
     std::vector<dem::WallProperties> walls;
     for (const std::string& name : mesh.patch_names()) {
       dem::WallProperties w{name};
@@ -348,7 +349,9 @@ struct HotWallBox {
                                    {"top", "outlet"},
                                    {"left", "wall", 0, kHot}},
                                   kCold);
-    solver = std::make_unique<CoupledSolver>(mesh, *dem, gas, coupling_settings(gravity));
+    CouplingSettings settings = coupling_settings(gravity);
+    settings.void_fraction.smoothing_width = smoothing_width;
+    solver = std::make_unique<CoupledSolver>(mesh, *dem, gas, settings);
   }
 
   // Enthalpy above 273 K of the gas, alpha rho c_f (T - 273) V (Eq. 23's storage) [J].
@@ -372,9 +375,12 @@ struct HotWallBox {
 
 // Newton's third law and the heat balance of the exchange (Eqs. 30, 33) in every gas step of a
 // running coupled solver: CoupledSolver::balance() sums agree to round-off (1e-12 of the sum of
-// the magnitudes).
-TEST(CoupledConservation, ExchangeBalancesToRoundOffInEveryStep) {
-  HotWallBox box;
+// the magnitudes), with the cell shares alone and smoothed over 5 mm (two cells, the smoothing
+// solve's residual then counts too).
+class CoupledConservation : public ::testing::TestWithParam<double> {};
+
+TEST_P(CoupledConservation, ExchangeBalancesToRoundOffInEveryStep) {
+  HotWallBox box(GetParam());
   CoupledSolver& s = *box.solver;
   double worst_force = 0, worst_heat = 0;
   for (int k = 0; k < 250; ++k) {
@@ -405,8 +411,8 @@ TEST(CoupledConservation, ExchangeBalancesToRoundOffInEveryStep) {
 // side: the DEM's wall conduction, Eqs. 16-17) equals the enthalpy the gas carries out less what
 // it brings in, plus the rise of the gas's and the particles' enthalpy, to 2%. Enthalpies are
 // counted above 273 K, which the mass balance (checked) makes exact.
-TEST(CoupledConservation, HotWallHeatEqualsEnthalpyOutflowPlusStorage) {
-  HotWallBox box;
+TEST_P(CoupledConservation, HotWallHeatEqualsEnthalpyOutflowPlusStorage) {
+  HotWallBox box(GetParam());
   CoupledSolver& s = *box.solver;
   const mesh::Mesh& m = box.mesh;
   const int ni = m.n_internal_faces();
@@ -462,6 +468,12 @@ TEST(CoupledConservation, HotWallHeatEqualsEnthalpyOutflowPlusStorage) {
   EXPECT_GT(particle_rise, 0.0);
   EXPECT_NEAR(mass_out + mass_stored, 0.0, 1e-9 * mass_in);
 }
+
+INSTANTIATE_TEST_SUITE_P(SharesAndSmoothed, CoupledConservation, ::testing::Values(0.0, 5e-3),
+                         [](const auto& param_info) {
+                           return param_info.param == 0 ? std::string("CellShares")
+                                                        : std::string("Smoothed5mm");
+                         });
 
 }  // namespace
 }  // namespace ember::coupling

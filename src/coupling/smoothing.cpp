@@ -1,0 +1,45 @@
+#include "coupling/smoothing.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <vector>
+
+#include "cfd/boundary_condition.hpp"
+#include "cfd/discretisation.hpp"
+#include "core/error.hpp"
+
+namespace ember::coupling {
+
+CellSmoothing::CellSmoothing(const mesh::Mesh& mesh, double sigma) : mesh_(mesh), sigma_(sigma) {
+  if (!(sigma > 0) || !std::isfinite(sigma)) {
+    throw Error(fmt::format("smoothing: the kernel width must be positive, got {}", sigma));
+  }
+  // (V - L^2 lap) with L^2 = sigma^2 / 2 and no flux through the boundary.
+  const double l2 = 0.5 * sigma * sigma;
+  cfd::BoundaryCoefficients no_flux(mesh);
+  for (int f = mesh.n_internal_faces(); f < mesh.n_faces(); ++f) {
+    no_flux.set_fixed_gradient(f - mesh.n_internal_faces(), cfd::boundary_delta(mesh, f), 0.0);
+  }
+  cfd::LinearSystem system(mesh);
+  const std::vector<double> gamma(static_cast<std::size_t>(mesh.n_faces()), l2);
+  cfd::add_diffusion(mesh, gamma, no_flux, {}, system);
+  for (int c = 0; c < mesh.n_cells(); ++c) system.diag[c] += mesh.cell_volumes[c];
+  const cfd::SparsityPattern pattern(mesh);
+  cfd::SparseMatrix a = pattern.make_matrix();
+  pattern.fill(system, a);
+  factors_.compute(a);
+  if (factors_.info() != Eigen::Success) {
+    throw Error("smoothing: the factorisation of the smoothing matrix failed");
+  }
+  rhs_.resize(mesh.n_cells());
+}
+
+void CellSmoothing::smooth(std::span<double> phi) {
+  const int nc = mesh_.n_cells();
+  for (int c = 0; c < nc; ++c) rhs_[c] = mesh_.cell_volumes[c] * phi[c];
+  solution_ = factors_.solve(rhs_);
+  for (int c = 0; c < nc; ++c) phi[c] = solution_[c];
+}
+
+}  // namespace ember::coupling

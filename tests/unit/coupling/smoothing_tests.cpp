@@ -1,0 +1,135 @@
+// Diffusion smoothing of the particle fields (coupling/smoothing.hpp; Sun & Xiao 2015): what it
+// keeps (the integral, a uniform field), the width of its kernel, and the void fraction it gives
+// on cells smaller than a particle.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+#include <random>
+#include <utility>
+#include <vector>
+
+#include "coupling/smoothing.hpp"
+#include "coupling/void_fraction.hpp"
+#include "dem/insertion.hpp"
+#include "mesh/gmsh_reader.hpp"
+#include "mesh/mesh_builder.hpp"
+
+namespace ember::coupling {
+namespace {
+
+double integral(const mesh::Mesh& m, const std::vector<double>& phi) {
+  double total = 0;
+  for (int c = 0; c < m.n_cells(); ++c) total += m.cell_volumes[c] * phi[c];
+  return total;
+}
+
+// On the unstructured quick-bed mesh (its walls and the tube bound the kernel): the integral of a
+// random field is kept to round-off (the face fluxes cancel in pairs, none leaves through a
+// boundary), and a uniform field comes back as it was.
+TEST(CellSmoothing, KeepsTheIntegralAndUniformFields) {
+  const auto mesh =
+      mesh::load_mesh(std::filesystem::path(EMBER_SOURCE_DIR) / "cases/quick/bed_with_tube.geo");
+  CellSmoothing smoothing(mesh, 2e-3);
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<double> phi(static_cast<std::size_t>(mesh.n_cells()));
+  for (double& v : phi) v = u(rng) < 0.1 ? u(rng) : 0.0;  // sparse, as particles in cells
+  const double before = integral(mesh, phi);
+  smoothing.smooth(phi);
+  EXPECT_NEAR(integral(mesh, phi), before, 1e-13 * before);
+  std::vector<double> uniform(phi.size(), 0.42);
+  smoothing.smooth(uniform);
+  for (double v : uniform) ASSERT_NEAR(v, 0.42, 1e-13);
+}
+
+// The kernel's width: (1 - L^2 lap)^-1 has the Fourier symbol 1 / (1 + L^2 k^2), whose second
+// moment is 2 L^2 in each direction; the five-point Laplacian of a uniform grid has the same
+// one exactly ((2 - 2 cos kh) / h^2 = k^2 + O(k^4)). So a unit amount put in one cell far from
+// the walls spreads with a variance of sigma^2 = 2 L^2 along x and along y, and no covariance.
+TEST(CellSmoothing, PointSourceSpreadsWithTheGivenWidth) {
+  const double width = 0.1, sigma = 4e-3;
+  const auto mesh = mesh::make_rectangle_mesh(160, 160, width, width);
+  CellSmoothing smoothing(mesh, sigma);
+  std::vector<double> phi(static_cast<std::size_t>(mesh.n_cells()), 0.0);
+  int source = 0;  // the cell whose centre is nearest the middle
+  for (int c = 0; c < mesh.n_cells(); ++c) {
+    const auto d = [&](int k) {
+      return std::hypot(mesh.cell_centres[k][0] - 0.05, mesh.cell_centres[k][1] - 0.05);
+    };
+    if (d(c) < d(source)) source = c;
+  }
+  phi[source] = 1.0 / mesh.cell_volumes[source];
+  smoothing.smooth(phi);
+  const Vec3 x0 = mesh.cell_centres[source];
+  double mass = 0, xx = 0, yy = 0, xy = 0;
+  for (int c = 0; c < mesh.n_cells(); ++c) {
+    const double w = mesh.cell_volumes[c] * phi[c];
+    const double dx = mesh.cell_centres[c][0] - x0[0], dy = mesh.cell_centres[c][1] - x0[1];
+    mass += w;
+    xx += w * dx * dx;
+    yy += w * dy * dy;
+    xy += w * dx * dy;
+  }
+  EXPECT_NEAR(mass, 1.0, 1e-12);
+  EXPECT_NEAR(std::sqrt(xx), sigma, 1e-3 * sigma);
+  EXPECT_NEAR(std::sqrt(yy), sigma, 1e-3 * sigma);
+  EXPECT_NEAR(xy, 0.0, 1e-6 * sigma * sigma);
+}
+
+// A hexagonal layer of touching 1 mm beads over cells of 0.25 mm, a quarter of a bead: the cell
+// shares alone give void fractions scattered far from the layer's (each of a particle's 16
+// sample points is a sixteenth of it in a cell a sixteenth of its area); smoothed, they give the
+// layer's own, 1 - (pi d^3 / 6) / (sqrt(3) / 2 d^2 d) = 1 - pi / (3 sqrt 3) = 0.3954 (Eq. 20
+// with the cell depth d), on average to 0.1% away from the layer's edges. The sample points'
+// pattern beats with the lattice, so single cells stay off by up to 3% at a width of 2 mm and
+// 1.5% at 3 mm (measured 2.8% and 1.3%).
+TEST(CellSmoothing, VoidFractionOfCellsSmallerThanABeadIsTheBedsOwn) {
+  const double d = 1e-3, r = 0.5 * d, side = 0.04;
+  const auto mesh = mesh::make_rectangle_mesh(160, 160, side, side);
+  const CellLocator locator(mesh, 1.25e-3);
+  dem::ParticleStore2 p;
+  const double m = dem::sphere_mass(r, 2600);
+  std::int64_t id = 0;
+  for (int row = 0; r + row * d * std::sqrt(3.0) / 2 < side; ++row) {
+    const double y = r + row * d * std::sqrt(3.0) / 2;
+    for (double x = (row % 2 == 0 ? r : d); x + r <= side + 1e-12; x += d) {
+      p.add(id++, {{x, y}}, r, m, dem::sphere_inertia(m, r), m * 800, 273);
+    }
+  }
+  const double expected = 1.0 - std::numbers::pi / (3.0 * std::sqrt(3.0));
+  // Cells at least 10 mm from the layer's edges, where the kernel (tails exp(-r / L)) no longer
+  // sees them.
+  const auto inner = [&](int c) {
+    const Vec3& x = mesh.cell_centres[c];
+    return std::min({x[0], x[1], side - x[0], side - x[1]}) >= 10e-3;
+  };
+  for (const auto& [width, worst_allowed] : {std::pair{0.0, 1.0}, {2e-3, 0.03}, {3e-3, 0.015}}) {
+    VoidFraction vf(mesh, locator, {d, 0.0, 16, width});
+    vf.compute(p);
+    double mean = 0, worst = 0;
+    int count = 0;
+    for (int c = 0; c < mesh.n_cells(); ++c) {
+      if (!inner(c)) continue;
+      const double a = vf.unbounded_void_fraction(c);
+      mean += a;
+      worst = std::max(worst, std::abs(a - expected));
+      ++count;
+    }
+    mean /= count;
+    ASSERT_GT(count, 6000);
+    std::printf("width %g m: mean void fraction %.5f (layer %.5f), worst cell off by %.4f\n", width,
+                mean, expected, worst);
+    if (width == 0) {
+      EXPECT_GT(worst, 0.2);  // the shares alone: noise of the cell size
+    } else {
+      EXPECT_NEAR(mean, expected, 1e-3 * expected);
+      EXPECT_LT(worst, worst_allowed * expected);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace ember::coupling
