@@ -3,8 +3,10 @@
 # tube) for a short window from its packed bed, on 1 and 2 threads: simulated seconds per wall
 # hour and where the time goes (DEM, locating + void fraction, exchange, gas solver, output).
 #
-#   bash bench/case1.sh [--window SECONDS] [--threads "1 2"]
+#   bash bench/case1.sh [--window SECONDS] [--threads "1 2"] [--repeat N]
 #
+# With --repeat N each thread count runs N times, interleaved (1 2 1 2 ...), and the median of
+# the simulated seconds per wall hour and of each part's share is printed after the runs.
 # The packed bed is made once by cases/paper/case1_fill.yaml (about two minutes) and kept as
 # runs/bench/case1_bed.h5, the bed `ember bench dem` uses too. Issue 4's target: the full 20 s of Case 1 in an hour (20 simulated
 # seconds per wall hour) on this 2-core machine. Needs a build (bash tools/quickstart.sh).
@@ -13,11 +15,13 @@ cd "$(dirname "$0")/.."
 
 window=0.05
 threads="1 2"
+repeat=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --window) window="$2"; shift 2 ;;
     --threads) threads="$2"; shift 2 ;;
-    *) echo "case1.sh: unknown option '$1' (--window, --threads)" >&2; exit 2 ;;
+    --repeat) repeat="$2"; shift 2 ;;
+    *) echo "case1.sh: unknown option '$1' (--window, --threads, --repeat)" >&2; exit 2 ;;
   esac
 done
 ember=build/ember
@@ -47,9 +51,11 @@ awk -v bed="$(realpath "$bed")" '
 # cores, two spinning threads collapse and OMP_WAIT_POLICY=PASSIVE is the one to use (measured
 # in docs/results.md, "Cost"). The machine's load is printed beside the figures.
 echo "== OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-(unset)} GOMP_SPINCOUNT=${GOMP_SPINCOUNT:-(unset)}; load average $(cut -d' ' -f1-3 /proc/loadavg) on $(nproc) cores"
+summaries=()
+for r in $(seq 1 "$repeat"); do
 for t in $threads; do
-  out="$work/case1/run_t$t"
-  echo "== Case 1, $window s of gas on $t thread(s)"
+  out="$work/case1/run_t${t}_r$r"
+  echo "== Case 1, $window s of gas on $t thread(s) (run $r of $repeat)"
   set +e
   "$ember" run "$case_file" -o "$out" --overwrite --until "$window" -t "$t" \
     > "$out.log" 2>&1
@@ -80,4 +86,27 @@ print(f"  gas steps of {s['gas_time_step']:g} s on {s['gas_cells']} cells: "
       f"{1e3 * sec['gas'] / (s['run_phase_time'] / s['gas_time_step']):.2f} ms each; DEM "
       f"{s['particle_steps_per_second']:.3g} particle-steps/s over the run")
 PY
+  summaries+=("$t:$out/summary.json")
 done
+done
+if [ "$repeat" -gt 1 ]; then
+  echo "== medians over $repeat runs"
+  /usr/bin/python3 - "${summaries[@]}" <<'PY'
+import json, statistics, sys
+runs = {}
+for arg in sys.argv[1:]:
+    t, path = arg.split(":", 1)
+    runs.setdefault(t, []).append(json.load(open(path)))
+for t, ss in runs.items():
+    rate = [s["simulated_seconds_per_wall_hour"] for s in ss]
+    gas_ms = [1e3 * s["seconds"]["gas"] / (s["run_phase_time"] / s["gas_time_step"]) for s in ss]
+    def share(key):
+        return statistics.median(
+            100 * s["seconds"][key] / sum(v for v in s["seconds"].values()) for s in ss)
+    print(f"threads {t}: median {statistics.median(rate):.3g} simulated s per wall hour "
+          f"(runs: {', '.join(f'{v:.3g}' for v in rate)}); gas step median "
+          f"{statistics.median(gas_ms):.2f} ms; shares DEM {share('dem'):.0f}%, locating + void "
+          f"fraction {share('locate_and_void_fraction'):.0f}%, exchange {share('exchange'):.0f}%, "
+          f"gas {share('gas'):.0f}%")
+PY
+fi
