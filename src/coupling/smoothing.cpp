@@ -11,7 +11,7 @@
 
 namespace ember::coupling {
 
-CellSmoothing::CellSmoothing(const mesh::Mesh& mesh, double sigma) : mesh_(mesh), sigma_(sigma) {
+CellSmoothing::CellSmoothing(const mesh::Mesh& mesh, double sigma) : mesh_(mesh) {
   if (!(sigma > 0) || !std::isfinite(sigma)) {
     throw Error(fmt::format("smoothing: the kernel width must be positive, got {}", sigma));
   }

@@ -37,11 +37,8 @@ class CellSmoothing {
   // phi (a density: per unit volume) replaced by its smoothed field, in place.
   void smooth(std::span<double> phi);
 
-  [[nodiscard]] double width() const { return sigma_; }
-
  private:
   const mesh::Mesh& mesh_;
-  double sigma_;
   Eigen::SimplicialLDLT<cfd::SparseMatrix> factors_;
   cfd::Vector rhs_, solution_;
 };
