@@ -64,16 +64,16 @@ class EigenDirectSolver final : public LinearSolver {
  public:
   explicit EigenDirectSolver(const LinearSolverSettings& s) : settings_(s) {}
 
-  SolveReport solve(const SparseMatrix& a, const Vector& b, Vector& x,
-                    std::string_view what) override {
+  void prepare(const SparseMatrix& a, std::string_view what) override {
     if (!analysed_ || a.nonZeros() != non_zeros_) {
       solver_.analyzePattern(a);
       analysed_ = true;
       non_zeros_ = a.nonZeros();
       factored_.clear();
     }
-    // The same matrix again (the non-orthogonal correctors of one pressure equation): keep the
-    // factors. The comparison is exact, so the result is the same as refactorising.
+    // The same matrix again (prepared ahead, or the non-orthogonal correctors of one pressure
+    // equation): keep the factors. The comparison is exact, so the result is the same as
+    // refactorising.
     const std::span<const double> values(a.valuePtr(), static_cast<std::size_t>(a.nonZeros()));
     if (!std::equal(values.begin(), values.end(), factored_.begin(), factored_.end())) {
       solver_.factorize(a);
@@ -86,6 +86,11 @@ class EigenDirectSolver final : public LinearSolver {
                       "matrix?)",
                       settings_.type, what));
     }
+  }
+
+  SolveReport solve(const SparseMatrix& a, const Vector& b, Vector& x,
+                    std::string_view what) override {
+    prepare(a, what);
     x = solver_.solve(b);
     const double b_norm = b.norm();
     const double residual = b_norm > 0.0 ? (b - a * x).norm() / b_norm : 0.0;
@@ -118,8 +123,7 @@ class LaggedCholeskyCg final : public LinearSolver {
  public:
   explicit LaggedCholeskyCg(const LinearSolverSettings& s) : settings_(s) {}
 
-  SolveReport solve(const SparseMatrix& a, const Vector& b, Vector& x,
-                    std::string_view what) override {
+  void prepare(const SparseMatrix& a, std::string_view what) override {
     if (!analysed_ || a.nonZeros() != non_zeros_) {
       factors_.analyzePattern(a);
       analysed_ = true;
@@ -127,6 +131,11 @@ class LaggedCholeskyCg final : public LinearSolver {
       stale_ = true;
     }
     if (stale_) refactor(a, what);
+  }
+
+  SolveReport solve(const SparseMatrix& a, const Vector& b, Vector& x,
+                    std::string_view what) override {
+    prepare(a, what);
     const double b_norm = b.norm();
     if (b_norm == 0.0) {
       x.setZero();

@@ -43,6 +43,13 @@ class LinearSolver {
   // reached if it does not converge (or the preconditioner cannot be built).
   virtual SolveReport solve(const SparseMatrix& a, const Vector& b, Vector& x,
                             std::string_view what) = 0;
+  // Work on `a` alone, ahead of solve() with the same matrix: the direct solvers' factorisation
+  // (and cg_lagged_cholesky's when its factors are due), so that a caller can run it on one
+  // thread while another assembles the right-hand side. Optional: solve() does it if needed.
+  virtual void prepare(const SparseMatrix& a, std::string_view what) {
+    static_cast<void>(a);
+    static_cast<void>(what);
+  }
   // Forget what earlier solves left behind (cg_lagged_cholesky's factors), so that a run that
   // saves a checkpoint and a run resumed from it take the same path from there.
   virtual void restart() {}

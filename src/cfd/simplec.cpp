@@ -1,9 +1,11 @@
 #include "cfd/simplec.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 
 #include "cfd/discretisation.hpp"
 #include "cfd/face_gather.hpp"
@@ -71,7 +73,6 @@ FlowSolver::FlowSolver(const mesh::Mesh& m, FluidProperties fluid,
       fluid_(fluid),
       settings_(std::move(settings)),
       scheme_(make_convection_scheme(settings_.convection)),
-      momentum_solver_(make_linear_solver(settings_.momentum_solver)),
       pressure_solver_(make_linear_solver(settings_.pressure_solver)),
       pattern_(m),
       matrix_(pattern_.make_matrix()),
@@ -111,18 +112,25 @@ FlowSolver::FlowSolver(const mesh::Mesh& m, FluidProperties fluid,
   pressure_gradient_ = std::make_unique<LeastSquaresGradient>(m, std::move(use_p));
   pressure_boundary();
   work_.resize(m);
+  for (MomentumComponent& part : momentum_) {
+    part.system = LinearSystem(m);
+    part.matrix = pattern_.make_matrix();
+    part.solver = make_linear_solver(settings_.momentum_solver);
+    for (CellScalarField* c : {&part.off, &part.s_k, &part.u_old_k}) c->resize(m.n_cells());
+    part.face_term.resize(m.n_faces());
+  }
   balance_.resize(m.n_cells());
 }
 
 void FlowSolver::Workspace::resize(const mesh::Mesh& m) {
   const auto nc = static_cast<std::size_t>(m.n_cells());
   const auto nf = static_cast<std::size_t>(m.n_faces());
-  for (FaceScalarField* f : {&alpha_f, &alpha_old_f, &gamma, &gamma_p, &phi_hbya, &face_term,
-                             &pressure_flux, &flux_prev}) {
+  for (FaceScalarField* f :
+       {&alpha_f, &alpha_old_f, &gamma, &gamma_p, &phi_hbya, &pressure_flux, &flux_prev}) {
     f->resize(nf);
   }
-  for (CellScalarField* c : {&rho_alpha, &rho_alpha_old, &off, &a, &sum_off, &r_au, &r_atu,
-                             &ddt_coefficient, &divergence, &s_k, &u_old_k}) {
+  for (CellScalarField* c :
+       {&rho_alpha, &rho_alpha_old, &a, &sum_off, &r_au, &r_atu, &ddt_coefficient, &divergence}) {
     c->resize(nc);
   }
   for (int k = 0; k < 3; ++k) {
@@ -199,125 +207,90 @@ void FlowSolver::initialise_flux() {
   alpha_last_step_ = alpha_;
 }
 
-FlowIterationReport FlowSolver::iterate(double time_step) {
+void FlowSolver::assemble_momentum(int k, MomentumComponent& part) {
   const mesh::Mesh& m = *mesh_;
   const int nc = m.n_cells();
   const int ni = m.n_internal_faces();
   const int nf = m.n_faces();
   const int dim = m.dimension;
+  Workspace& work = work_;
+  const FaceScalarField& gamma = work.gamma;
+  const std::array<CellVectorField, 3>& grad_u = work.grad_u;
+  CellScalarField& u = work.uk[k];
+  LinearSystem& system = part.system;
+  system.clear();
+  add_convection(m, flux_, velocity_bc_[k], *scheme_, u, grad_u[k], system);
+  add_diffusion(m, gamma, velocity_bc_[k], grad_u[k], system);
+  if (time_step_ > 0.0) {
+    component_into(u_old_, k, part.u_old_k);
+    add_euler_ddt(m, work.rho_alpha, work.rho_alpha_old, part.u_old_k, time_step_, system);
+  }
+  component_into(source_explicit_, k, part.s_k);
+  add_source(m, part.s_k, source_implicit_, system);
+  // div(alpha mu (grad u)^T), explicit: sum_f gamma_f (grad u)^T_f . S_f, component k is
+  // sum_j (d u_j / d x_k)_f S_j.
+  FaceScalarField& term = part.face_term;
+#pragma omp parallel for schedule(static)
+  for (int f = 0; f < nf; ++f) {
+    const Vec3& s = m.face_area_vectors[f];
+    double t = 0.0;
+    for (int j = 0; j < dim; ++j) {
+      const Vec3 g = f < ni ? grad_u[j][m.owner[f]] * m.face_weights[f] +
+                                  grad_u[j][m.neighbour[f]] * (1.0 - m.face_weights[f])
+                            : grad_u[j][m.owner[f]];
+      t += g[k] * s[j];
+    }
+    term[f] = t * gamma[f];
+  }
+  detail::gather_antisymmetric(m, term, system.source);
+  relax(settings_.velocity_relaxation, u, system);
+  work.diag[k] = system.diag;
+  work.h[k] = system.source;  // without the pressure gradient
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < nc; ++c) system.source[c] -= m.cell_volumes[c] * work.grad_p_old[c][k];
+  part.residual = system.normalised_residual(m, u);
+  pattern_.fill(system, part.matrix);
+}
+
+void FlowSolver::solve_momentum(int k, MomentumComponent& part) {
+  const mesh::Mesh& m = *mesh_;
+  const int nc = m.n_cells();
+  CellScalarField& u = work_.uk[k];
+  LinearSystem& system = part.system;
+  part.x = Eigen::Map<const Vector>(u.data(), nc);
+  part.b = Eigen::Map<const Vector>(system.source.data(), nc);
+  part.iterations = part.solver->solve(part.matrix, part.b, part.x, "momentum").iterations;
+  Eigen::Map<Vector>(u.data(), nc) = part.x;
+  part.final_residual = settings_.report_final_residuals ? system.normalised_residual(m, u) : 0.0;
+  // H(u*) = b - sum_N a_N u*_N.
+  system.multiply_off_diagonal(m, u, part.off);
+  std::vector<double>& h = work_.h[k];
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < nc; ++c) h[c] -= part.off[c];
+}
+
+void FlowSolver::flux_of_hbya(bool transient, double time_step) {
+  const mesh::Mesh& m = *mesh_;
+  const int nc = m.n_cells();
+  const int ni = m.n_internal_faces();
+  const int dim = m.dimension;
   const double rho = fluid_.density;
   const double lambda = settings_.velocity_relaxation;
-  const bool transient = time_step > 0.0;
-  time_step_ = time_step;
-  FlowIterationReport report;
   Workspace& work = work_;
-
-  // Face void fraction and effective viscosity alpha mu_eff (Eq. 19).
-  interpolate_into(m, alpha_, work.alpha_f);
-  interpolate_into(m, alpha_old_, work.alpha_old_f);
+  const std::vector<double>& a = work.a;
+  const std::vector<double>& r_au = work.r_au;
+  const std::vector<double>& r_atu = work.r_atu;
   const FaceScalarField& alpha_f = work.alpha_f;
   const FaceScalarField& alpha_old_f = work.alpha_old_f;
-  FaceScalarField& gamma = work.gamma;
-#pragma omp parallel for schedule(static)
-  for (int f = 0; f < nf; ++f) gamma[f] = alpha_f[f] * mu_eff_[f];
-  CellScalarField& rho_alpha = work.rho_alpha;
-  CellScalarField& rho_alpha_old = work.rho_alpha_old;
-#pragma omp parallel for schedule(static)
-  for (int c = 0; c < nc; ++c) {
-    rho_alpha[c] = rho * alpha_[c];
-    rho_alpha_old[c] = rho * alpha_old_[c];
-  }
-
-  // Gradients of the old iterate.
-  std::array<CellScalarField, 3>& uk = work.uk;
-  std::array<CellVectorField, 3>& grad_u = work.grad_u;
-  for (int k = 0; k < dim; ++k) {
-    velocity_boundary(k);
-    component_into(u_, k, uk[k]);
-    velocity_gradient_->compute(uk[k], velocity_bc_[k].face_values(m, uk[k]), grad_u[k]);
-  }
-  CellVectorField& grad_p_old = work.grad_p_old;
-  pressure_gradient_->compute(p_, pressure_bc_.face_values(m, p_), grad_p_old);
-  const CellVectorField& u_prev = work.u_prev = u_;
-  const FaceScalarField& flux_prev = work.flux_prev = flux_;
-
-  // 1. Momentum predictor, component by component.
-  LinearSystem& system = work.system;
-  std::array<std::vector<double>, 3>& diag = work.diag;
-  std::array<std::vector<double>, 3>& h = work.h;
-  std::vector<double>& off = work.off;
-  for (int k = 0; k < dim; ++k) {
-    system.clear();
-    add_convection(m, flux_, velocity_bc_[k], *scheme_, uk[k], grad_u[k], system);
-    add_diffusion(m, gamma, velocity_bc_[k], grad_u[k], system);
-    if (transient) {
-      component_into(u_old_, k, work.u_old_k);
-      add_euler_ddt(m, rho_alpha, rho_alpha_old, work.u_old_k, time_step, system);
-    }
-    component_into(source_explicit_, k, work.s_k);
-    add_source(m, work.s_k, source_implicit_, system);
-    // div(alpha mu (grad u)^T), explicit: sum_f gamma_f (grad u)^T_f . S_f, component k is
-    // sum_j (d u_j / d x_k)_f S_j.
-    FaceScalarField& term = work.face_term;
-#pragma omp parallel for schedule(static)
-    for (int f = 0; f < nf; ++f) {
-      const Vec3& s = m.face_area_vectors[f];
-      double t = 0.0;
-      for (int j = 0; j < dim; ++j) {
-        const Vec3 g = f < ni ? grad_u[j][m.owner[f]] * m.face_weights[f] +
-                                    grad_u[j][m.neighbour[f]] * (1.0 - m.face_weights[f])
-                              : grad_u[j][m.owner[f]];
-        t += g[k] * s[j];
-      }
-      term[f] = t * gamma[f];
-    }
-    detail::gather_antisymmetric(m, term, system.source);
-    relax(lambda, uk[k], system);
-    diag[k] = system.diag;
-    h[k] = system.source;  // without the pressure gradient
-#pragma omp parallel for schedule(static)
-    for (int c = 0; c < nc; ++c) system.source[c] -= m.cell_volumes[c] * grad_p_old[c][k];
-    report.momentum_residual =
-        std::max(report.momentum_residual, system.normalised_residual(m, uk[k]));
-    pattern_.fill(system, matrix_);
-    work.x = Eigen::Map<const Vector>(uk[k].data(), nc);
-    work.b = Eigen::Map<const Vector>(system.source.data(), nc);
-    report.momentum_iterations +=
-        momentum_solver_->solve(matrix_, work.b, work.x, "momentum").iterations;
-    Eigen::Map<Vector>(uk[k].data(), nc) = work.x;
-    if (settings_.report_final_residuals) {
-      report.momentum_final_residual =
-          std::max(report.momentum_final_residual, system.normalised_residual(m, uk[k]));
-    }
-    // H(u*) = b - sum_N a_N u*_N.
-    system.multiply_off_diagonal(m, uk[k], off);
-#pragma omp parallel for schedule(static)
-    for (int c = 0; c < nc; ++c) h[k][c] -= off[c];
-    if (k == 0) {
-      work.upper = system.upper;
-      work.lower = system.lower;
-    }
-  }
-
-  // 2. HbyA with one diagonal for all components (the component differences of the boundary
-  // coefficients move into H), rAU = V / a_P and the SIMPLEC rAtU = V / (a_P - sum |a_N|).
-  std::vector<double>& a = work.a;
-  std::vector<double>& sum_off = work.sum_off;
-  std::vector<double>& r_au = work.r_au;
-  std::vector<double>& r_atu = work.r_atu;
-  std::ranges::fill(sum_off, 0.0);
-  detail::gather_internal_sides(m, work.upper, work.lower, sum_off);
+  const std::array<CellVectorField, 3>& grad_u = work.grad_u;
+  const CellVectorField& u_prev = work.u_prev;
+  const FaceScalarField& flux_prev = work.flux_prev;
   CellVectorField& hbya = work.hbya;
 #pragma omp parallel for schedule(static)
   for (int c = 0; c < nc; ++c) {
-    a[c] = 0.0;
-    for (int k = 0; k < dim; ++k) a[c] += diag[k][c] / dim;
-    r_au[c] = m.cell_volumes[c] / a[c];
-    const double a_t = a[c] + sum_off[c];  // a_P - sum |a_N| (the a_N are negative)
-    r_atu[c] = a_t > 1e-12 * a[c] ? m.cell_volumes[c] / a_t : r_au[c];
     for (int k = 0; k < dim; ++k) {
-      hbya[c][k] = (h[k][c] - (diag[k][c] - a[c]) * uk[k][c]) / a[c] -
-                   (r_au[c] - r_atu[c]) * grad_p_old[c][k];
+      hbya[c][k] = (work.h[k][c] - (work.diag[k][c] - a[c]) * work.uk[k][c]) / a[c] -
+                   (r_au[c] - r_atu[c]) * work.grad_p_old[c][k];
     }
   }
 
@@ -330,7 +303,7 @@ FlowIterationReport FlowSolver::iterate(double time_step) {
   if (transient) {
 #pragma omp parallel for schedule(static)
     for (int c = 0; c < nc; ++c) {
-      ddt_coefficient[c] = rho_alpha_old[c] * m.cell_volumes[c] / (time_step * a[c]);
+      ddt_coefficient[c] = work.rho_alpha_old[c] * m.cell_volumes[c] / (time_step * a[c]);
     }
   }
 #pragma omp parallel for schedule(static)
@@ -368,41 +341,162 @@ FlowIterationReport FlowSolver::iterate(double time_step) {
     }
   }
 
-  // 4. Pressure equation. Laplacian coefficient alpha_f rho rAtU_f.
-  FaceScalarField& gamma_p = work.gamma_p;
-  interpolate_into(m, r_atu, gamma_p);
-#pragma omp parallel for schedule(static)
-  for (int f = 0; f < nf; ++f) gamma_p[f] *= rho * alpha_f[f];
+  // The net mass outflow of HbyA and the accumulation: the right-hand side of the pressure
+  // equation.
   std::vector<double>& divergence = work.divergence;
   std::ranges::fill(divergence, 0.0);
   detail::gather_antisymmetric(m, phi_hbya, divergence);
   if (transient) {
 #pragma omp parallel for schedule(static)
     for (int c = 0; c < nc; ++c) {
-      divergence[c] += m.cell_volumes[c] * (rho_alpha[c] - rho_alpha_old[c]) / time_step;
+      divergence[c] += m.cell_volumes[c] * (work.rho_alpha[c] - work.rho_alpha_old[c]) / time_step;
     }
   }
-  if (settings_.pressure_relaxation < 1.0) work.p_prev = p_;
-  CellVectorField& grad_p = work.grad_p;
-  for (int corrector = 0; corrector <= settings_.non_orthogonal_correctors; ++corrector) {
-    // The first corrector sees the pressure of the start of the iteration: grad_p_old.
-    if (corrector == 0) {
-      grad_p = grad_p_old;
-    } else {
-      pressure_gradient_->compute(p_, pressure_bc_.face_values(m, p_), grad_p);
+}
+
+FlowIterationReport FlowSolver::iterate(double time_step) {
+  const mesh::Mesh& m = *mesh_;
+  const int nc = m.n_cells();
+  const int nf = m.n_faces();
+  const int dim = m.dimension;
+  const double rho = fluid_.density;
+  const bool transient = time_step > 0.0;
+  time_step_ = time_step;
+  FlowIterationReport report;
+  Workspace& work = work_;
+
+  // Face void fraction and effective viscosity alpha mu_eff (Eq. 19).
+  interpolate_into(m, alpha_, work.alpha_f);
+  interpolate_into(m, alpha_old_, work.alpha_old_f);
+  const FaceScalarField& alpha_f = work.alpha_f;
+  FaceScalarField& gamma = work.gamma;
+#pragma omp parallel for schedule(static)
+  for (int f = 0; f < nf; ++f) gamma[f] = alpha_f[f] * mu_eff_[f];
+  CellScalarField& rho_alpha = work.rho_alpha;
+  CellScalarField& rho_alpha_old = work.rho_alpha_old;
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < nc; ++c) {
+    rho_alpha[c] = rho * alpha_[c];
+    rho_alpha_old[c] = rho * alpha_old_[c];
+  }
+
+  // Gradients of the old iterate.
+  std::array<CellScalarField, 3>& uk = work.uk;
+  std::array<CellVectorField, 3>& grad_u = work.grad_u;
+  for (int k = 0; k < dim; ++k) {
+    velocity_boundary(k);
+    component_into(u_, k, uk[k]);
+    velocity_gradient_->compute(uk[k], velocity_bc_[k].face_values(m, uk[k]), grad_u[k]);
+  }
+  CellVectorField& grad_p_old = work.grad_p_old;
+  pressure_gradient_->compute(p_, pressure_bc_.face_values(m, p_), grad_p_old);
+  work.u_prev = u_;
+  work.flux_prev = flux_;
+
+  // 1. Momentum predictor, assembled: the components side by side, one per thread (each
+  // component's loops then run on its thread alone, so the result is the same on any thread
+  // count). An exception may not leave a parallel region: it is carried out and rethrown.
+  std::array<std::vector<double>, 3>& diag = work.diag;
+  std::array<std::exception_ptr, 3> failure;
+  const int threads = omp_get_max_threads();
+#pragma omp parallel for schedule(static, 1) num_threads(std::min(dim, threads))
+  for (int k = 0; k < dim; ++k) {
+    try {
+      assemble_momentum(k, momentum_[k]);
+    } catch (...) {
+      failure[k] = std::current_exception();
     }
+  }
+  for (int k = 0; k < dim; ++k) {
+    if (failure[k]) std::rethrow_exception(failure[k]);
+    report.momentum_residual = std::max(report.momentum_residual, momentum_[k].residual);
+  }
+
+  // 2. One diagonal for all components (the component differences of the boundary
+  // coefficients move into H), rAU = V / a_P and the SIMPLEC rAtU = V / (a_P - sum |a_N|):
+  // all from the assembled momentum matrices, before their solves.
+  std::vector<double>& a = work.a;
+  std::vector<double>& sum_off = work.sum_off;
+  std::vector<double>& r_au = work.r_au;
+  std::vector<double>& r_atu = work.r_atu;
+  std::ranges::fill(sum_off, 0.0);
+  detail::gather_internal_sides(m, momentum_[0].system.upper, momentum_[0].system.lower, sum_off);
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < nc; ++c) {
+    a[c] = 0.0;
+    for (int k = 0; k < dim; ++k) a[c] += diag[k][c] / dim;
+    r_au[c] = m.cell_volumes[c] / a[c];
+    const double a_t = a[c] + sum_off[c];  // a_P - sum |a_N| (the a_N are negative)
+    r_atu[c] = a_t > 1e-12 * a[c] ? m.cell_volumes[c] / a_t : r_au[c];
+  }
+
+  // The pressure equation's matrix, Laplacian coefficient alpha_f rho rAtU_f, assembled with
+  // the pressure of the start of the iteration (grad_p_old) for the first corrector.
+  FaceScalarField& gamma_p = work.gamma_p;
+  interpolate_into(m, r_atu, gamma_p);
+#pragma omp parallel for schedule(static)
+  for (int f = 0; f < nf; ++f) gamma_p[f] *= rho * alpha_f[f];
+  LinearSystem& system = work.system;
+  CellVectorField& grad_p = work.grad_p;
+  grad_p = grad_p_old;
+  const auto assemble_pressure = [&] {
     system.clear();
     add_diffusion(m, gamma_p, pressure_bc_, grad_p, system);
-#pragma omp parallel for schedule(static)
-    for (int c = 0; c < nc; ++c) system.source[c] -= divergence[c];
     if (!pressure_fixed_somewhere_) {
       // Fix the level in cell 0 (OpenFOAM's setReference); harmless to continuity because the
       // system is consistent: the column sums of the Neumann Laplacian and the net boundary
       // flux vanish, so the solution keeps p_0 = 0 exactly.
       system.diag[0] *= 2.0;  // source += diag * p_ref with p_ref = 0
     }
-    if (corrector == 0) report.pressure_residual = system.normalised_residual(m, p_);
     pattern_.fill(system, matrix_);
+  };
+  assemble_pressure();
+
+  // 3. Side by side: one thread factorises the pressure matrix (a direct solver's
+  // factorisation, the largest serial piece of the step) while the other solves the momentum
+  // components and builds the right-hand side of the pressure equation from them.
+  std::exception_ptr prepare_failure, predict_failure;
+  FaceScalarField& phi_hbya = work.phi_hbya;
+  std::vector<double>& divergence = work.divergence;
+  CellVectorField& hbya = work.hbya;
+  const auto predict = [&] {
+    for (int k = 0; k < dim; ++k) {
+      solve_momentum(k, momentum_[k]);
+      report.momentum_iterations += momentum_[k].iterations;
+      report.momentum_final_residual =
+          std::max(report.momentum_final_residual, momentum_[k].final_residual);
+    }
+    flux_of_hbya(transient, time_step);
+  };
+#pragma omp parallel sections num_threads(std::min(2, threads))
+  {
+#pragma omp section
+    try {
+      pressure_solver_->prepare(matrix_, "pressure");
+    } catch (...) {
+      prepare_failure = std::current_exception();
+    }
+#pragma omp section
+    try {
+      predict();
+    } catch (...) {
+      predict_failure = std::current_exception();
+    }
+  }
+  if (predict_failure) std::rethrow_exception(predict_failure);
+  if (prepare_failure) std::rethrow_exception(prepare_failure);
+
+  // 4. Pressure equation, with non-orthogonal correctors: the later ones reassemble with the
+  // new pressure's gradient (the same matrix, a new explicit part of the source).
+  if (settings_.pressure_relaxation < 1.0) work.p_prev = p_;
+  for (int corrector = 0; corrector <= settings_.non_orthogonal_correctors; ++corrector) {
+    if (corrector > 0) {
+      pressure_gradient_->compute(p_, pressure_bc_.face_values(m, p_), grad_p);
+      assemble_pressure();
+    }
+#pragma omp parallel for schedule(static)
+    for (int c = 0; c < nc; ++c) system.source[c] -= divergence[c];
+    if (corrector == 0) report.pressure_residual = system.normalised_residual(m, p_);
     work.x = Eigen::Map<const Vector>(p_.data(), nc);
     work.b = Eigen::Map<const Vector>(system.source.data(), nc);
     report.pressure_iterations +=

@@ -129,7 +129,7 @@ class FlowSolver {
   // The linear solvers forget their lagged state (LinearSolver::restart): a run calls it when it
   // saves a checkpoint, as a run resumed from that checkpoint starts afresh.
   void restart_solvers() {
-    momentum_solver_->restart();
+    for (MomentumComponent& part : momentum_) part.solver->restart();
     pressure_solver_->restart();
   }
 
@@ -149,7 +149,7 @@ class FlowSolver {
   std::vector<std::unique_ptr<FlowBoundaryCondition>> boundaries_;  // per patch
   bool pressure_fixed_somewhere_ = false;
   std::unique_ptr<ConvectionScheme> scheme_;
-  std::unique_ptr<LinearSolver> momentum_solver_, pressure_solver_;
+  std::unique_ptr<LinearSolver> pressure_solver_;
   std::unique_ptr<LeastSquaresGradient> velocity_gradient_, pressure_gradient_;
   SparsityPattern pattern_;
   SparseMatrix matrix_;
@@ -168,19 +168,38 @@ class FlowSolver {
 
   // Work arrays of iterate(), sized once from the mesh, so that an iteration allocates nothing.
   struct Workspace {
-    FaceScalarField alpha_f, alpha_old_f, gamma, gamma_p, phi_hbya, face_term, pressure_flux,
-        flux_prev;
-    CellScalarField rho_alpha, rho_alpha_old, off, a, sum_off, r_au, r_atu, ddt_coefficient,
-        divergence, p_prev, s_k, u_old_k;
+    FaceScalarField alpha_f, alpha_old_f, gamma, gamma_p, phi_hbya, pressure_flux, flux_prev;
+    CellScalarField rho_alpha, rho_alpha_old, a, sum_off, r_au, r_atu, ddt_coefficient, divergence,
+        p_prev;
     std::array<CellScalarField, 3> uk, diag, h;
     std::array<CellVectorField, 3> grad_u;
     CellVectorField grad_p_old, grad_p, grad_p_new, u_prev, hbya;
-    std::vector<double> upper, lower;
-    LinearSystem system;
+    LinearSystem system;  // the pressure equation's
     Vector x, b;
     void resize(const mesh::Mesh& m);
   };
   Workspace work_;
+
+  // One velocity component's predictor (step 1 of iterate()) with its own system, matrix,
+  // solver and work arrays, so that the components are assembled side by side, one per OpenMP
+  // thread, and solved while the pressure matrix is factorised: a component on its own is too
+  // small a job to share out loop by loop.
+  struct MomentumComponent {
+    LinearSystem system;
+    SparseMatrix matrix;
+    std::unique_ptr<LinearSolver> solver;
+    Vector x, b;
+    CellScalarField off, s_k, u_old_k;
+    FaceScalarField face_term;
+    double residual = 0.0, final_residual = 0.0;
+    int iterations = 0;
+  };
+  void assemble_momentum(int k, MomentumComponent& part);  // and fill its matrix
+  void solve_momentum(int k, MomentumComponent& part);     // and H(u*) = b - sum a_N u*_N
+  // Steps 2-3 of iterate() after the momentum solves: HbyA, its Rhie-Chow face fluxes and their
+  // divergence with the accumulation (the pressure equation's right-hand side).
+  void flux_of_hbya(bool transient, double time_step);
+  std::array<MomentumComponent, 3> momentum_;
   mutable std::vector<double> balance_;  // of continuity_error()
 };
 

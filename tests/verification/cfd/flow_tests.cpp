@@ -3,6 +3,7 @@
 // relies on), and mass conservation after every iteration, steady and transient with a void
 // fraction that varies in space and time.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <iomanip>
@@ -164,6 +165,49 @@ TEST(MassConservation, ContinuityErrorIsAtSolverToleranceEveryIteration) {
   }
   std::cout << "mass conservation: largest continuity error " << worst << " (bound " << bound
             << ")\n";
+}
+
+// The momentum components are assembled side by side and the pressure matrix is factorised
+// while they are solved (simplec.hpp, MomentumComponent); each piece's loops run on one thread
+// or sum in a fixed order, so ten transient steps with a void fraction moving in space and time
+// give the same velocity, pressure and face fluxes, bit for bit, on 1 and 2 threads, with the
+// direct pressure solver (the factorisation ahead) and the lagged-Cholesky CG.
+TEST(MassConservation, SameBitsOnOneAndTwoThreads) {
+  const mesh::Mesh m = load("channel.geo", {{"cell_size", 0.02}});
+  const auto run = [&](int threads, const std::string& pressure_solver) {
+    const int saved = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    FlowSettings settings;
+    settings.pressure_solver = {pressure_solver, 1e-10, 4000};
+    settings.momentum_solver = {"bicgstab_diagonal", 1e-10, 1000};
+    FlowSolver solver(m, {1.0, 0.01},
+                      channel_boundaries("no_slip_wall",
+                                         [](const Vec3&) {
+                                           return Vec3{{kMeanVelocity, 0.0, 0.0}};
+                                         }),
+                      settings);
+    for (int step = 0; step < 10; ++step) {
+      for (int c = 0; c < m.n_cells(); ++c) {
+        const Vec3& x = m.cell_centres[c];
+        solver.void_fraction()[c] =
+            0.7 + 0.2 * std::sin(10.0 * x[0] + 50.0 * step * 1e-3) * std::cos(20.0 * x[1]);
+      }
+      solver.advance(1e-3, 2);
+    }
+    omp_set_num_threads(saved);
+    std::vector<double> state;
+    for (const Vec3& u : solver.velocity()) state.insert(state.end(), {u[0], u[1]});
+    state.insert(state.end(), solver.pressure().begin(), solver.pressure().end());
+    state.insert(state.end(), solver.mass_flux().begin(), solver.mass_flux().end());
+    return state;
+  };
+  for (const std::string solver : {"direct_ldlt", "cg_lagged_cholesky"}) {
+    const std::vector<double> one = run(1, solver), two = run(2, solver);
+    ASSERT_EQ(one.size(), two.size());
+    std::size_t differences = 0;
+    for (std::size_t k = 0; k < one.size(); ++k) differences += one[k] != two[k] ? 1 : 0;
+    EXPECT_EQ(differences, 0U) << solver;
+  }
 }
 
 // Transient mode with a void fraction that changes in time: alpha(t) uniform in space and
