@@ -70,18 +70,23 @@ for t in $threads; do
 import json, sys
 s = json.load(open(sys.argv[1]))
 sec = s["seconds"]
-parts = {"DEM (contacts, integration)": sec["dem"],
-         "locating + void fraction": sec["locate_and_void_fraction"],
+# On two or more threads the DEM and the gas run side by side (src/coupling/coupled_solver.hpp):
+# each one's own time is printed, and the wall time of the pair counts once in the total.
+pair = sec.get("dem_and_gas", sec["dem"] + sec["gas"])
+output = sec["tube_statistics_and_gas_output"] + s["particle_output_and_checkpoint_seconds"]
+parts = {"locating + void fraction": sec["locate_and_void_fraction"],
          "exchange (drag, heat)": sec["exchange"],
-         "gas solver": sec["gas"],
-         "output (tube statistics, gas, particles, checkpoints)":
-             sec["tube_statistics_and_gas_output"] + s["particle_output_and_checkpoint_seconds"]}
+         "DEM and gas solver (wall time of the pair)": pair,
+         "output (tube statistics, gas, particles, checkpoints)": output}
 total = sum(parts.values())
 print(f"threads {sys.argv[2]}: {s['run_phase_time']:.4g} s simulated in {total:.1f} s of wall "
       f"time: {s['simulated_seconds_per_wall_hour']:.3g} simulated s per wall hour "
       f"(20 s of Case 1 in {20 / max(s['simulated_seconds_per_wall_hour'], 1e-12):.1f} h)")
 for name, v in parts.items():
     print(f"  {name:55s} {v:8.2f} s  {100 * v / total:5.1f}%")
+side = "side by side" if pair < 0.99 * (sec["dem"] + sec["gas"]) else "one after the other"
+print(f"    {'DEM (contacts, integration), own time':53s} {sec['dem']:8.2f} s")
+print(f"    {'gas solver, own time':53s} {sec['gas']:8.2f} s  ({side})")
 print(f"  gas steps of {s['gas_time_step']:g} s on {s['gas_cells']} cells: "
       f"{1e3 * sec['gas'] / (s['run_phase_time'] / s['gas_time_step']):.2f} ms each; DEM "
       f"{s['particle_steps_per_second']:.3g} particle-steps/s over the run")
@@ -101,12 +106,17 @@ for t, ss in runs.items():
     rate = [s["simulated_seconds_per_wall_hour"] for s in ss]
     gas_ms = [1e3 * s["seconds"]["gas"] / (s["run_phase_time"] / s["gas_time_step"]) for s in ss]
     def share(key):
-        return statistics.median(
-            100 * s["seconds"][key] / sum(v for v in s["seconds"].values()) for s in ss)
+        def wall(s):
+            sec = s["seconds"]
+            return (sec["locate_and_void_fraction"] + sec["exchange"] +
+                    sec.get("dem_and_gas", sec["dem"] + sec["gas"]) +
+                    sec["tube_statistics_and_gas_output"])
+        return statistics.median(100 * s["seconds"][key] / wall(s) for s in ss)
     print(f"threads {t}: median {statistics.median(rate):.3g} simulated s per wall hour "
           f"(runs: {', '.join(f'{v:.3g}' for v in rate)}); gas step median "
-          f"{statistics.median(gas_ms):.2f} ms; shares DEM {share('dem'):.0f}%, locating + void "
-          f"fraction {share('locate_and_void_fraction'):.0f}%, exchange {share('exchange'):.0f}%, "
-          f"gas {share('gas'):.0f}%")
+          f"{statistics.median(gas_ms):.2f} ms; own time against the wall time: DEM "
+          f"{share('dem'):.0f}%, gas {share('gas'):.0f}% (side by side on 2+ threads), locating "
+          f"+ void fraction {share('locate_and_void_fraction'):.0f}%, exchange "
+          f"{share('exchange'):.0f}%")
 PY
 fi

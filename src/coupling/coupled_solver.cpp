@@ -1,9 +1,11 @@
 #include "coupling/coupled_solver.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <array>
+#include <exception>
 
 #include "core/error.hpp"
 #include "core/timer.hpp"
@@ -169,6 +171,16 @@ void CoupledSolver::advance_gas() {
   }
 }
 
+void CoupledSolver::advance_particles() {
+  std::fill(feature_heat_.begin(), feature_heat_.end(), 0.0);
+  for (int s = 0; s < settings_.dem_steps; ++s) {
+    dem_->step();
+    const std::vector<double>& q = dem_->feature_heat_rate();
+    for (std::size_t f = 0; f < q.size(); ++f) feature_heat_[f] += q[f];
+  }
+  for (double& q : feature_heat_) q /= settings_.dem_steps;
+}
+
 void CoupledSolver::step() {
   Stopwatch clock;
   void_fraction_.compute(dem_->particles());
@@ -177,17 +189,53 @@ void CoupledSolver::step() {
   exchange_with_particles();
   seconds_.exchange += clock.seconds();
   clock.restart();
-  std::fill(feature_heat_.begin(), feature_heat_.end(), 0.0);
-  for (int s = 0; s < settings_.dem_steps; ++s) {
-    dem_->step();
-    const std::vector<double>& q = dem_->feature_heat_rate();
-    for (std::size_t f = 0; f < q.size(); ++f) feature_heat_[f] += q[f];
+  const int threads = omp_get_max_threads();
+  if (threads < 2) {
+    advance_particles();
+    seconds_.dem += clock.seconds();
+    Stopwatch gas_clock;
+    advance_gas();
+    seconds_.gas += gas_clock.seconds();
+  } else {
+    // Steps 3 and 4 side by side: the gas on one thread, the DEM on the others (a nested team
+    // when there are more than two). An exception may not leave a parallel region: it is
+    // carried out and rethrown.
+    std::exception_ptr dem_failure, gas_failure;
+    double dem_seconds = 0, gas_seconds = 0;
+    const int levels = omp_get_max_active_levels();
+    omp_set_max_active_levels(threads > 2 ? 2 : 1);
+#pragma omp parallel sections num_threads(2)
+    {
+#pragma omp section
+      {
+        omp_set_num_threads(threads - 1);
+        const Stopwatch part;
+        try {
+          advance_particles();
+        } catch (...) {
+          dem_failure = std::current_exception();
+        }
+        dem_seconds = part.seconds();
+      }
+#pragma omp section
+      {
+        omp_set_num_threads(1);
+        const Stopwatch part;
+        try {
+          advance_gas();
+        } catch (...) {
+          gas_failure = std::current_exception();
+        }
+        gas_seconds = part.seconds();
+      }
+    }
+    omp_set_max_active_levels(levels);
+    if (dem_failure) std::rethrow_exception(dem_failure);
+    if (gas_failure) std::rethrow_exception(gas_failure);
+    seconds_.dem += dem_seconds;
+    seconds_.gas += gas_seconds;
   }
-  for (double& q : feature_heat_) q /= settings_.dem_steps;
-  seconds_.dem += clock.seconds();
-  clock.restart();
-  advance_gas();
-  seconds_.gas += clock.seconds();
+  seconds_.dem_and_gas += clock.seconds();
 }
 
 std::vector<double> CoupledSolver::wall_heat_flux() const {

@@ -8,6 +8,11 @@
 //   4. the gas from t^n to t^(n+1) by implicit Euler: `outer_iterations` SIMPLEC iterations,
 //      each followed by the turbulence model, then the energy equation (Eqs. 18-23), with the
 //      void fraction of 1, the sources of 2 and, optionally, gravity alpha rho_f g in Eq. 19.
+// Steps 3 and 4 share no data (the DEM takes the forces of 2, the gas the void fraction of 1
+// and the sources of 2), so on two or more threads they run side by side, the gas on one
+// thread and the DEM on the rest: the gas step gains little from a second thread (its pressure
+// factorisation is serial), the DEM nearly doubles. Each part's results do not depend on its
+// thread count, so the run is the same bit for bit either way.
 // The reaction of step 2 enters the gas semi-implicitly (explicit part plus beta u^(n+1)), so
 // stiff drag in a dense bed stays stable at the paper's step.
 // The gas velocity the particles see is the cell's superficial velocity reconstructed from the
@@ -78,11 +83,15 @@ struct ExchangeBalance {
 };
 
 // Wall time spent in each part of the steps so far [s].
+// Steps 3 and 4 run side by side on two or more threads (CoupledSolver::step): then `dem` and
+// `gas` are each part's own time and `dem_and_gas` the wall time of the two together, less
+// than their sum; on one thread it is the sum.
 struct PhaseSeconds {
   double locate_and_void_fraction = 0;
   double exchange = 0;
   double dem = 0;
   double gas = 0;
+  double dem_and_gas = 0;
 };
 
 // The gas fields a checkpoint holds: with them a resumed run is bit-identical.
@@ -136,7 +145,8 @@ class CoupledSolver {
   void reconstruct_gas_velocity();
   void exchange_with_particles();
   void smooth_sources(CellSmoothing& smoothing);
-  void advance_gas();
+  void advance_particles();  // step 3
+  void advance_gas();        // step 4
 
   const mesh::Mesh* mesh_;
   dem::DemSolver* dem_;

@@ -3,6 +3,7 @@
 // heating as a lumped capacitance, a packed bed against Ergun, a fluidization curve (the bed's
 // weight carried by the gas above u_mf), and the exchange and energy balances.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -474,6 +475,59 @@ INSTANTIATE_TEST_SUITE_P(SharesAndSmoothed, CoupledConservation, ::testing::Valu
                            return param_info.param == 0 ? std::string("CellShares")
                                                         : std::string("Smoothed5mm");
                          });
+
+// ---- 6. threads ----------------------------------------------------------------------------
+
+// On two or more threads the DEM sub-steps and the gas step run side by side (coupled_solver.hpp),
+// with a nested team for the DEM on three; every part's sums are ordered the same on any thread
+// count, so 100 gas steps of the hot-wall box (smoothed, so the smoothing solve is in the chain)
+// give the same bits on 1, 2 and 3 threads: particle positions, velocities and temperatures, gas
+// velocity, pressure and temperature.
+TEST(CoupledThreads, SameBitsOnOneTwoAndThreeThreads) {
+  struct State {
+    std::vector<double> particles, gas;
+  };
+  const auto run = [](int threads) {
+    const int saved = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    HotWallBox box(5e-3);
+    for (int k = 0; k < 100; ++k) box.solver->step();
+    omp_set_num_threads(saved);
+    State state;
+    const auto& p = box.solver->dem().particles();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      for (int d = 0; d < 2; ++d) {
+        state.particles.push_back(p.x[d][i]);
+        state.particles.push_back(p.v[d][i]);
+      }
+      state.particles.push_back(p.temperature[i]);
+    }
+    for (const Vec3& u : box.solver->flow().velocity()) {
+      state.gas.push_back(u[0]);
+      state.gas.push_back(u[1]);
+    }
+    const auto& pressure = box.solver->flow().pressure();
+    const auto& temperature = box.solver->gas_temperature();
+    state.gas.insert(state.gas.end(), pressure.begin(), pressure.end());
+    state.gas.insert(state.gas.end(), temperature.begin(), temperature.end());
+    return state;
+  };
+  const State one = run(1);
+  for (int threads : {2, 3}) {
+    const State many = run(threads);
+    ASSERT_EQ(many.particles.size(), one.particles.size());
+    ASSERT_EQ(many.gas.size(), one.gas.size());
+    std::size_t particle_differences = 0, gas_differences = 0;
+    for (std::size_t k = 0; k < one.particles.size(); ++k) {
+      particle_differences += one.particles[k] != many.particles[k] ? 1 : 0;
+    }
+    for (std::size_t k = 0; k < one.gas.size(); ++k) {
+      gas_differences += one.gas[k] != many.gas[k] ? 1 : 0;
+    }
+    EXPECT_EQ(particle_differences, 0U) << threads << " threads";
+    EXPECT_EQ(gas_differences, 0U) << threads << " threads";
+  }
+}
 
 }  // namespace
 }  // namespace ember::coupling
