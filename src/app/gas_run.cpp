@@ -213,10 +213,11 @@ std::string GasRun::log_line() const {
   for (const auto& u : solver_.flow().velocity()) max_speed = std::max(max_speed, norm(u));
   std::string line = fmt::format(
       "gas: largest speed {:.3g} m/s, continuity error {:.2e}, momentum residual {:.2e}, "
-      "pressure iterations {}; wall seconds dem {:.1f}, void fraction {:.1f}, exchange {:.1f}, "
-      "gas {:.1f}, dem and gas {:.1f}",
+      "pressure iterations {}, heat exchange number {:.3g}; wall seconds dem {:.1f}, void "
+      "fraction {:.1f}, exchange {:.1f}, gas {:.1f}, dem and gas {:.1f}",
       max_speed, solver_.flow().continuity_error(), r.momentum_residual, r.pressure_iterations,
-      s.dem, s.locate_and_void_fraction, s.exchange, s.gas, s.dem_and_gas);
+      solver_.heat_exchange_number(), s.dem, s.locate_and_void_fraction, s.exchange, s.gas,
+      s.dem_and_gas);
   if (last_) {
     line += fmt::format("; tube: T_bed {:.2f} K, h_gas {:.4g}, h_particle {:.4g} W/m2/K",
                         last_->bed_temperature, tube_->tube_average(last_->h_gas),

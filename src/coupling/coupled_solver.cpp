@@ -95,19 +95,62 @@ void CoupledSolver::exchange_with_particles() {
   const auto& u = flow_->velocity();
   cell_velocity_.resize(nc);
   for (std::size_t c = 0; c < nc; ++c) cell_velocity_[c] = {{u[c][0], u[c][1]}};
+  // With smoothing the particles see the gas temperature smoothed with the same kernel, the
+  // one their heat is spread with (smooth_sources): then the heat balances exactly and no cell
+  // is driven past its particles' temperatures.
+  CellSmoothing* smoothing = void_fraction_.smoothing();
+  const std::vector<double>* t_gas = &gas_temperature();
+  if (smoothing && energy_) {
+    // T~ = T_ref + (T - T_ref)~ with T_ref the mean gas temperature: a uniform gas stays
+    // exactly uniform, and the differences keep their digits (smooth_sources).
+    const std::vector<double>& t = gas_temperature();
+    smoothing_reference_temperature_ = 0;
+    for (std::size_t c = 0; c < nc; ++c) smoothing_reference_temperature_ += t[c];
+    smoothing_reference_temperature_ /= static_cast<double>(nc);
+    smoothed_temperature_.resize(nc);
+    for (std::size_t c = 0; c < nc; ++c) {
+      smoothed_temperature_[c] = t[c] - smoothing_reference_temperature_;
+    }
+    smoothing->smooth(smoothed_temperature_);
+    for (double& v : smoothed_temperature_) v += smoothing_reference_temperature_;
+    t_gas = &smoothed_temperature_;
+  }
   if (gradients_) {
-    slopes_.fit(*mesh_, *gradients_, gas_velocity_, void_fraction_.void_fraction(),
-                gas_temperature());
+    slopes_.fit(*mesh_, *gradients_, gas_velocity_, void_fraction_.void_fraction(), *t_gas);
   }
   exchange(*mesh_, void_fraction_.shares(), settings_.models, gas_.gas, settings_.gravity,
-           settings_.void_fraction.depth, gas_velocity_, gas_temperature(),
-           void_fraction_.void_fraction(), cell_velocity_, p, sources_,
-           gradients_ ? &slopes_ : nullptr);
+           settings_.void_fraction.depth, gas_velocity_, *t_gas, void_fraction_.void_fraction(),
+           cell_velocity_, p, sources_, gradients_ ? &slopes_ : nullptr);
   if (!energy_) {
     std::fill(p.external_heat_rate.begin(), p.external_heat_rate.end(), 0.0);
     std::fill(sources_.heat.begin(), sources_.heat.end(), 0.0);
+    std::fill(sources_.heat_conductance.begin(), sources_.heat_conductance.end(), 0.0);
   }
-  if (CellSmoothing* smoothing = void_fraction_.smoothing()) smooth_sources(*smoothing);
+  if (smoothing) smooth_sources(*smoothing);
+  // The heat reaches the gas explicitly, at T^n (so the first law holds to round-off): stable
+  // while a cell's gas takes longer than a step to reach its particles' temperature,
+  // K dt / (alpha rho_f c_f) < 1 with K = sum w h A / V.
+  heat_exchange_number_ = 0;
+  if (energy_) {
+    const std::vector<double>& alpha = void_fraction_.void_fraction();
+    const double capacity = gas_.gas.density * gas_.gas.heat_capacity;
+    std::size_t worst = 0;
+    for (std::size_t c = 0; c < nc; ++c) {
+      const double number = sources_.heat_conductance[c] * dt_ / (alpha[c] * capacity);
+      if (number > heat_exchange_number_) {
+        heat_exchange_number_ = number;
+        worst = c;
+      }
+    }
+    if (heat_exchange_number_ > 1.0) {
+      throw RunError(fmt::format(
+          "coupling: the gas-particle heat exchange number K dt / (alpha rho_f c_f) is {:.3g} in "
+          "cell {} (at most 1: the explicit exchange would drive the gas past its particles' "
+          "temperature); take a smaller gas step (fewer coupling.dem_steps) or smooth the "
+          "exchange over more cells (coupling.smoothing_width)",
+          heat_exchange_number_, worst));
+    }
+  }
   // The totals, in a fixed order (deterministic).
   balance_ = {};
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -125,9 +168,13 @@ void CoupledSolver::exchange_with_particles() {
 }
 
 // The reactions spread with the solids fraction's kernel (Sun & Xiao 2015): the net force at
-// u^n, S_explicit - beta u^n, and the heat are smoothed (their sums over the cells are kept to
-// round-off); beta stays where the particles are, as the implicit part of the linearisation
-// about u^n, so the force on the gas at u^n is the smoothed one.
+// u^n, S_explicit - beta u^n, is smoothed (its sum over the cells is kept to round-off); beta
+// stays where the particles are, as the implicit part of the linearisation about u^n, so the
+// force on the gas at u^n is the smoothed one. The heat is spread as each particle's exchange
+// with the kernel's cells: its h A and its h A T_p (both positive) are smoothed, and each cell
+// exchanges at its own temperature, Q = (h A T_p)~ - (h A)~ T. The smoothing's operator M is
+// symmetric, so sum_c V (h A)~ T^n = sum_c V (h A) T~^n: at T^n the gas gets exactly minus the
+// heat the particles get from the smoothed temperature T~ they see.
 void CoupledSolver::smooth_sources(CellSmoothing& smoothing) {
   const auto nc = static_cast<std::size_t>(mesh_->n_cells());
   scratch_.resize(nc);
@@ -142,7 +189,22 @@ void CoupledSolver::smooth_sources(CellSmoothing& smoothing) {
           scratch_[c] + sources_.momentum_implicit[c] * cell_velocity_[c][k];
     }
   }
+  if (!energy_) return;
+  // h A (T_p - T_ref) per volume, from the net at T~ (the temperature the particles saw):
+  // Q + K (T~ - T_ref). Temperatures are taken from T_ref, the mean gas temperature, so that
+  // the net, a difference of the two smoothed parts, keeps its digits where the gas and the
+  // particles are at nearly one temperature.
+  const std::vector<double>& t_seen = smoothed_temperature_;
+  const std::vector<double>& t = gas_temperature();
+  const double t_ref = smoothing_reference_temperature_;
+  for (std::size_t c = 0; c < nc; ++c) {
+    sources_.heat[c] += sources_.heat_conductance[c] * (t_seen[c] - t_ref);
+  }
   smoothing.smooth(sources_.heat);
+  smoothing.smooth(sources_.heat_conductance);
+  for (std::size_t c = 0; c < nc; ++c) {
+    sources_.heat[c] -= sources_.heat_conductance[c] * (t[c] - t_ref);
+  }
 }
 
 void CoupledSolver::advance_gas() {

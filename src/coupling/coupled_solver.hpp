@@ -124,6 +124,9 @@ class CoupledSolver {
   [[nodiscard]] const CellLocator& locator() const { return locator_; }
   [[nodiscard]] const ExchangeSources& sources() const { return sources_; }
   [[nodiscard]] const ExchangeBalance& balance() const { return balance_; }
+  // The largest K dt / (alpha rho_f c_f) of the last exchange (K: the cell's sum w h A / V):
+  // the explicit heat exchange's step number, at most 1 (a RunError past it).
+  [[nodiscard]] double heat_exchange_number() const { return heat_exchange_number_; }
   // The gas velocity per cell as the particles saw it in the last exchange (reconstructed from
   // the face fluxes, see above) [m/s].
   [[nodiscard]] const std::vector<Vec2>& particle_gas_velocity() const { return gas_velocity_; }
@@ -161,9 +164,12 @@ class CoupledSolver {
   std::vector<double> uniform_temperature_;
   ExchangeSources sources_;
   ExchangeBalance balance_;
-  std::vector<Vec2> gas_velocity_;   // seen by the particles (reconstruct_gas_velocity)
-  std::vector<Vec2> cell_velocity_;  // the gas's cell velocity at the exchange
-  std::vector<double> scratch_;      // one component of a field being smoothed
+  std::vector<Vec2> gas_velocity_;              // seen by the particles (reconstruct_gas_velocity)
+  std::vector<Vec2> cell_velocity_;             // the gas's cell velocity at the exchange
+  std::vector<double> scratch_;                 // one component of a field being smoothed
+  std::vector<double> smoothed_temperature_;    // the gas temperature the particles see, smoothed
+  double smoothing_reference_temperature_ = 0;  // T_ref of smoothed_temperature_
+  double heat_exchange_number_ = 0;             // of the last exchange
   std::optional<cfd::LeastSquaresGradient> gradients_;  // for GasAtParticle::linear
   GasSlopes slopes_;
   std::vector<double> feature_heat_;

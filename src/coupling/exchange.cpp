@@ -72,11 +72,13 @@ void exchange(const mesh::Mesh& mesh, const CellShares& shares, const ExchangeMo
   sources.momentum_explicit.assign(n_cells, {});
   sources.momentum_implicit.assign(n_cells, 0.0);
   sources.heat.assign(n_cells, 0.0);
+  sources.heat_conductance.assign(n_cells, 0.0);
   const double prandtl = gas.viscosity * gas.heat_capacity / gas.conductivity;
   const auto n = static_cast<std::ptrdiff_t>(p.size());
   sources.particle_explicit.resize(p.size());
   sources.particle_beta.resize(p.size());
   sources.particle_heat.resize(p.size());
+  sources.particle_conductance.resize(p.size());
   // Each particle's loads in parallel; the reactions are then shared out to the cells in
   // particle order, so the sums are the same on any number of threads.
 #pragma omp parallel for schedule(static) if (n >= 2048)
@@ -85,7 +87,7 @@ void exchange(const mesh::Mesh& mesh, const CellShares& shares, const ExchangeMo
     if (begin == end) {  // outside the gas: no exchange
       p.external_force[0][i] = p.external_force[1][i] = p.external_heat_rate[i] = 0;
       sources.particle_explicit[i] = {};
-      sources.particle_beta[i] = sources.particle_heat[i] = 0;
+      sources.particle_beta[i] = sources.particle_heat[i] = sources.particle_conductance[i] = 0;
       continue;
     }
     // The gas at the particle: its cells weighted by its share of each.
@@ -120,12 +122,14 @@ void exchange(const mesh::Mesh& mesh, const CellShares& shares, const ExchangeMo
     p.external_force[0][i] = drag[0] + buoyancy[0];
     p.external_force[1][i] = drag[1] + buoyancy[1];
     const double re = gas.density * d * alpha * speed / gas.viscosity;  // Eq. 28
-    const double q = RanzMarshall::heat_rate(models.nusselt->nusselt(re, prandtl), d,
-                                             gas.conductivity, t_gas, p.temperature[i]);
+    const double conductance =
+        RanzMarshall::conductance(models.nusselt->nusselt(re, prandtl), d, gas.conductivity);
+    const double q = conductance * (t_gas - p.temperature[i]);  // Eq. 31
     p.external_heat_rate[i] = q;
     sources.particle_explicit[i] = beta * (p.velocity(i) - u) - buoyancy;
     sources.particle_beta[i] = beta;
     sources.particle_heat[i] = q;
+    sources.particle_conductance[i] = conductance;
   }
   // Eqs. 30, 33: the reactions, per unit cell volume V = area x d_p (Eq. 20), shared out.
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -135,7 +139,13 @@ void exchange(const mesh::Mesh& mesh, const CellShares& shares, const ExchangeMo
       sources.momentum_explicit[c] +=
           w * (sources.particle_explicit[i] + sources.particle_beta[i] * cell_velocity[c]);
       sources.momentum_implicit[c] += w * sources.particle_beta[i];
-      sources.heat[c] -= w * sources.particle_heat[i];
+      // The gas of cell c at the particle: the cell's value, or its linear view there.
+      const double t_at =
+          slopes ? slopes->slope_temperature.at(mesh, gas_temperature, c, p.position(i))
+                 : gas_temperature[c];
+      const double g = w * sources.particle_conductance[i];
+      sources.heat[c] -= g * (t_at - p.temperature[i]);
+      sources.heat_conductance[c] += g;
     }
   }
 }

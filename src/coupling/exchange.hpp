@@ -38,11 +38,18 @@ struct GasProperties {
 struct ExchangeSources {
   std::vector<Vec2> momentum_explicit;    // [N/m3]
   std::vector<double> momentum_implicit;  // [kg/m3/s], multiplies u_cell with a minus sign
-  std::vector<double> heat;               // [W/m3], into the gas: -sum q_pf / V (Eq. 33 times c_f)
+  // Eq. 33, into the gas at T^n [W/m3]: each particle gives each of its cells its share of
+  // h A (T_p - T_f), with T_f that cell's own gas temperature at the particle, so a cell colder
+  // than its particles is heated by them and one hotter cooled, never the other way round (the
+  // sum over a particle's cells is -q_pf). heat_conductance = sum w h A / V [W/m3/K], the cells'
+  // exchange conductance: the smoothing spreads it with the heat, and it bounds the explicit
+  // step (CoupledSolver::heat_exchange_number()).
+  std::vector<double> heat;
+  std::vector<double> heat_conductance;
   // Each particle's reaction before it is shared out (reused between calls): beta (v_p - u_p)
-  // - F_b, beta and q_pf.
+  // - F_b, beta, q_pf and h A.
   std::vector<Vec2> particle_explicit;
-  std::vector<double> particle_beta, particle_heat;
+  std::vector<double> particle_beta, particle_heat, particle_conductance;
 };
 
 // A cell field carried linearly to a point of a cell: phi_c + grad_c . (x - x_c), clipped to

@@ -12,10 +12,14 @@ struct RanzMarshall {
   static double nusselt(double re, double prandtl) {
     return 2.0 + 0.6 * std::sqrt(re) * std::cbrt(prandtl);  // Eq. 32
   }
+  // The conductance h A = Nu pi d k_f [W/K] of Eq. 31: q_pf = h A (T_f - T_p).
+  static double conductance(double nusselt_number, double diameter, double gas_conductivity) {
+    return nusselt_number * std::numbers::pi * diameter * gas_conductivity;
+  }
   // Heat rate into the particle [W] (Eq. 31).
   static double heat_rate(double nusselt_number, double diameter, double gas_conductivity,
                           double gas_temperature, double particle_temperature) {
-    return nusselt_number * std::numbers::pi * diameter * gas_conductivity *
+    return conductance(nusselt_number, diameter, gas_conductivity) *
            (gas_temperature - particle_temperature);
   }
 };

@@ -10,8 +10,10 @@
 #include <iostream>
 #include <memory>
 #include <numbers>
+#include <string>
 #include <vector>
 
+#include "core/error.hpp"
 #include "coupling/coupled_solver.hpp"
 #include "coupling/nusselt/ranz_marshall.hpp"
 #include "coupling_test_util.hpp"
@@ -116,6 +118,31 @@ TEST(CoupledHeating, HeldParticleInAStreamHeatsAsALumpedCapacitance) {
     EXPECT_NEAR(left, exact, 0.01 * exact);
   }
   EXPECT_LT(worst_gas, 0.05);
+}
+
+// The heat reaches the gas explicitly (the first law then holds to round-off), stable while a
+// cell's gas needs more than a step to reach its particles' temperature: K dt / (alpha rho_f
+// c_f) < 1 (coupled_solver.cpp). A bead held in a cell of 1.5 d at the paper's gas step of
+// 5e-5 s: the number is 0.075 with air's c_f (1006 J/kg/K), so with c_f = 2 J/kg/K it is about
+// 3.7, and the first step is a RunError that names the number, not a gas driven past the bead.
+TEST(CoupledHeating, ExplicitExchangePastItsStepNumberIsARunError) {
+  const mesh::Mesh mesh = mesh::make_rectangle_mesh(1, 3, 1.5e-3, 4.5e-3);
+  dem::ParticleStore2 p;
+  add_glass(p, {{0.75e-3, 2.25e-3}}, 273);
+  dem::DemSolver dem(dem_settings(5e-6, {}, 1.5e-3, 1e-4), contact_law(1e3), box_walls(mesh),
+                     std::move(p));
+  dem.frozen.assign(1, 1);
+  GasPhase gas = make_gas(
+      {{"bottom", "inlet", 1.2, 373}, {"right", "slip"}, {"top", "outlet"}, {"left", "slip"}}, 373);
+  gas.gravity = false;
+  gas.gas.heat_capacity = 2;
+  CoupledSolver s(mesh, dem, gas, coupling_settings({}));
+  try {
+    s.step();
+    FAIL() << "no error; heat exchange number " << s.heat_exchange_number();
+  } catch (const RunError& e) {
+    EXPECT_NE(std::string(e.what()).find("heat exchange number"), std::string::npos) << e.what();
+  }
 }
 
 // ---- 3, 4. packed and fluidized bed --------------------------------------------------------
@@ -318,7 +345,8 @@ struct HotWallBox {
   std::unique_ptr<dem::DemSolver> dem;
   std::unique_ptr<CoupledSolver> solver;
 
-  explicit HotWallBox(double smoothing_width = 0) {
+  explicit HotWallBox(double smoothing_width = 0,
+                      const std::string& energy_convection = "linear_upwind") {
     std::vector<dem::WallProperties> walls;
     for (const std::string& name : mesh.patch_names()) {
       dem::WallProperties w{name};
@@ -345,11 +373,12 @@ struct HotWallBox {
                                            std::move(p));
     dem->frozen.assign(dem->particles().size(), 0);
     std::fill(dem->frozen.begin(), dem->frozen.begin() + static_cast<std::ptrdiff_t>(held), 1);
-    const GasPhase gas = make_gas({{"bottom", "inlet", kU, kCold},
-                                   {"right", "wall"},
-                                   {"top", "outlet"},
-                                   {"left", "wall", 0, kHot}},
-                                  kCold);
+    GasPhase gas = make_gas({{"bottom", "inlet", kU, kCold},
+                             {"right", "wall"},
+                             {"top", "outlet"},
+                             {"left", "wall", 0, kHot}},
+                            kCold);
+    gas.energy_settings.convection = energy_convection;
     CouplingSettings settings = coupling_settings(gravity);
     settings.void_fraction.smoothing_width = smoothing_width;
     solver = std::make_unique<CoupledSolver>(mesh, *dem, gas, settings);
@@ -468,6 +497,32 @@ TEST_P(CoupledConservation, HotWallHeatEqualsEnthalpyOutflowPlusStorage) {
   EXPECT_GT(wall_to_gas, 0.05 * heat_in);
   EXPECT_GT(particle_rise, 0.0);
   EXPECT_NEAR(mass_out + mass_stored, 0.0, 1e-9 * mass_in);
+}
+
+// No source colder than 273 K or hotter than 373 K: the gas inflow and the particles start at
+// 273 K and the only heat comes from the 373 K wall, so the gas temperature must stay within
+// [273, 373] K in every cell and step (maximum principle). The energy equation is convected by
+// first-order upwind here, an M-matrix with the continuity the pressure solve gives, so the
+// gas solver keeps the principle exactly (the linear schemes' explicit deferred correction
+// undershoots by some 0.3 K on its own in this box). What could break it is the exchange: a
+// particle that straddles a hot and a cold cell, or whose heat the smoothing spreads into cells
+// without particles, must not cool a cell below its particles' temperature (exchange.hpp; the
+// exchange that shared out each particle's net heat went to 272.93 K, and 270.3 K smoothed).
+TEST_P(CoupledConservation, GasTemperatureStaysWithinTheInletAndWallTemperatures) {
+  HotWallBox box(GetParam(), "upwind");
+  CoupledSolver& s = *box.solver;
+  double coldest = HotWallBox::kHot, hottest = HotWallBox::kCold;
+  for (int k = 0; k < 250; ++k) {
+    s.step();
+    const auto& t = s.gas_temperature();
+    coldest = std::min(coldest, *std::min_element(t.begin(), t.end()));
+    hottest = std::max(hottest, *std::max_element(t.begin(), t.end()));
+  }
+  std::cout << "gas temperature over 0.05 s: " << coldest << " to " << hottest
+            << " K; heat exchange number " << s.heat_exchange_number() << "\n";
+  EXPECT_GE(coldest, HotWallBox::kCold - 1e-9);
+  EXPECT_LE(hottest, HotWallBox::kHot + 1e-9);
+  EXPECT_GT(hottest, HotWallBox::kCold + 5);  // the wall heats the gas
 }
 
 INSTANTIATE_TEST_SUITE_P(SharesAndSmoothed, CoupledConservation, ::testing::Values(0.0, 5e-3),
