@@ -7,8 +7,10 @@
 #
 # With --repeat N each thread count runs N times, interleaved (1 2 1 2 ...), and the median of
 # the simulated seconds per wall hour and of each part's share is printed after the runs.
-# The packed bed is made once by cases/paper/case1_fill.yaml (about two minutes) and kept as
-# runs/bench/case1_bed.h5, the bed `ember bench dem` uses too. Issue 4's target: the full 20 s of Case 1 in an hour (20 simulated
+# The packed bed is made once by cases/paper/case1.yaml itself (`--until 0`: fill and settle on
+# the case's own mesh, 0.25 mm cells on the tube; about two minutes) and kept as
+# runs/bench/case1_case_bed.h5 (`ember bench dem` and LAMMPS use case1_fill.yaml's bed, on the
+# 1.5 mm tube of the DEM benchmarks). Issue 4's target: the full 20 s of Case 1 in an hour (20 simulated
 # seconds per wall hour) on this 2-core machine. Needs a build (bash tools/quickstart.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,11 +30,12 @@ ember=build/ember
 [ -x "$ember" ] || { echo "case1.sh: no $ember; run bash tools/quickstart.sh first" >&2; exit 2; }
 
 work=runs/bench
-bed="$work/case1_bed.h5"
+bed="$work/case1_case_bed.h5"
 if [ ! -f "$bed" ]; then
-  echo "== filling the Case 1 bed (once): $ember run cases/paper/case1_fill.yaml"
-  OMP_WAIT_POLICY=PASSIVE "$ember" run cases/paper/case1_fill.yaml -o "$work/case1_fill" --overwrite
-  cp "$work/case1_fill/packed_bed.h5" "$bed"
+  echo "== filling the Case 1 bed (once): $ember run cases/paper/case1.yaml --until 0"
+  OMP_WAIT_POLICY=PASSIVE "$ember" run cases/paper/case1.yaml -o "$work/case1_case_fill" \
+    --overwrite --until 0
+  cp "$work/case1_case_fill/packed_bed.h5" "$bed"
 fi
 
 # Case 1 from the packed bed: the fill and restart blocks of case1.yaml give way to restart.read.

@@ -6,7 +6,9 @@
 name: case3
 mesh:
   file: bed_with_tube.geo        # 150 mm x 750 mm, tube of 40 mm
-  parameters: {tube_y: 0.08}     # tube centre 80 mm above the distributor (DESIGN.md)
+  # tube centre 80 mm above the distributor (DESIGN.md); cells of 0.25 mm on the tube, where the
+  # gas-tube h converges with the mesh once the particle fields are smoothed (docs/results.md)
+  parameters: {tube_y: 0.08, tube_cell_size: 0.00025}
 walls:
   - patch: inlet
   - patch: walls
@@ -45,6 +47,7 @@ gas:                             # air, Table 1
     - {patch: tube, type: wall, temperature: 373.0}
 coupling:
   dem_steps: 10                  # gas step 5e-5 s (Table 2)
+  smoothing_width: 0.002         # 2 mm, 2 d_p: the void fraction stays the bed's in cells under a bead
 tube:
   patch: tube
   centre: [0.075, 0.08]
