@@ -166,7 +166,7 @@ struct SavedState {
 
 std::string clock_text(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "--:--:--";
-  const auto s = static_cast<long long>(seconds + 0.5);
+  const long long s = std::llround(seconds);
   return fmt::format("{}:{:02d}:{:02d}", s / 3600, (s / 60) % 60, s % 60);
 }
 
@@ -188,7 +188,7 @@ fs::path newest_checkpoint(const fs::path& folder) {
 
 fs::path case_of_checkpoint(const fs::path& checkpoint, const fs::path& folder) {
   const io::RestartData r = io::read_restart(checkpoint);
-  const fs::path file = folder / "resumed_case.yaml";
+  fs::path file = folder / "resumed_case.yaml";
   write_file_atomically(file, [&](std::ostream& out) { out << r.info.case_text; });
   return file;
 }
@@ -311,7 +311,7 @@ int run_case(const CaseSetup& setup, const RunOptions& options) {
   };
   std::int64_t last_checkpoint_step = resuming ? solver.step_count() : -1;
   const auto save = [&](const SavedState& s) {
-    const fs::path path = io::checkpoint_path(out, s.info.step);
+    fs::path path = io::checkpoint_path(out, s.info.step);
     io::write_checkpoint(path, s.particles, s.info, s.extras, s.state);
     io::prune_checkpoints(out, c.checkpoint.keep);
     last_checkpoint_step = s.info.step;

@@ -246,6 +246,7 @@ const std::array<Entry, 7> kSolvers{{
 
 std::vector<std::string> linear_solver_names() {
   std::vector<std::string> names;
+  names.reserve(kSolvers.size());
   for (const auto& e : kSolvers) names.emplace_back(e.name);
   return names;
 }

@@ -398,8 +398,7 @@ FlowIterationReport FlowSolver::iterate(double time_step) {
   // count). An exception may not leave a parallel region: it is carried out and rethrown.
   std::array<std::vector<double>, 3>& diag = work.diag;
   std::array<std::exception_ptr, 3> failure;
-  const int threads = omp_get_max_threads();
-#pragma omp parallel for schedule(static, 1) num_threads(std::min(dim, threads))
+#pragma omp parallel for schedule(static, 1) num_threads(std::min(dim, omp_get_max_threads()))
   for (int k = 0; k < dim; ++k) {
     try {
       assemble_momentum(k, momentum_[k]);
@@ -468,7 +467,7 @@ FlowIterationReport FlowSolver::iterate(double time_step) {
     }
     flux_of_hbya(transient, time_step);
   };
-#pragma omp parallel sections num_threads(std::min(2, threads))
+#pragma omp parallel sections num_threads(std::min(2, omp_get_max_threads()))
   {
 #pragma omp section
     try {

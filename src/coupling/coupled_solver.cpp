@@ -266,30 +266,25 @@ void CoupledSolver::step() {
     double dem_seconds = 0, gas_seconds = 0;
     const int levels = omp_get_max_active_levels();
     omp_set_max_active_levels(threads > 2 ? 2 : 1);
+    // One part on a team of `team` threads, timed, its exception kept.
+    const auto run = [](int team, const auto& part, double& seconds, std::exception_ptr& failure) {
+      omp_set_num_threads(team);
+      const Stopwatch part_clock;
+      try {
+        part();
+      } catch (...) {
+        failure = std::current_exception();
+      }
+      seconds = part_clock.seconds();
+    };
 #pragma omp parallel sections num_threads(2)
     {
 #pragma omp section
-      {
-        omp_set_num_threads(threads - 1);
-        const Stopwatch part;
-        try {
-          advance_particles();
-        } catch (...) {
-          dem_failure = std::current_exception();
-        }
-        dem_seconds = part.seconds();
-      }
+      run(
+          threads - 1, [this] { advance_particles(); }, dem_seconds, dem_failure);
 #pragma omp section
-      {
-        omp_set_num_threads(1);
-        const Stopwatch part;
-        try {
-          advance_gas();
-        } catch (...) {
-          gas_failure = std::current_exception();
-        }
-        gas_seconds = part.seconds();
-      }
+      run(
+          1, [this] { advance_gas(); }, gas_seconds, gas_failure);
     }
     omp_set_max_active_levels(levels);
     if (dem_failure) std::rethrow_exception(dem_failure);
