@@ -79,6 +79,14 @@ bool CellLocator::inside(int cell, const Vec2& p) const {
   return true;
 }
 
+bool CellLocator::strictly_inside(int cell, const Vec2& p) const {
+  const auto c = static_cast<std::size_t>(cell);
+  for (std::uint32_t k = edge_offsets_[c]; k < edge_offsets_[c + 1]; ++k) {
+    if (!(signed_distance(edges_[k], p) > 0)) return false;
+  }
+  return true;
+}
+
 double CellLocator::distance_to_edges(int cell, const Vec2& p) const {
   const auto c = static_cast<std::size_t>(cell);
   double nearest = std::numeric_limits<double>::max();
@@ -101,6 +109,18 @@ int CellLocator::locate_near(int near, const Vec2& p) const {
   }
   if (farthest == 0) return near;  // on the inner side of every face
   if (across >= 0 && inside(across, p)) return across;
+  return locate(p);
+}
+
+int CellLocator::locate_from(int hint, const Vec2& p) const {
+  if (hint >= 0 && hint < mesh_.n_cells()) {
+    if (strictly_inside(hint, p)) return hint;
+    const auto c = static_cast<std::size_t>(hint);
+    for (std::uint32_t k = edge_offsets_[c]; k < edge_offsets_[c + 1]; ++k) {
+      const int across = edges_[k].neighbour;
+      if (across >= 0 && strictly_inside(across, p)) return across;
+    }
+  }
   return locate(p);
 }
 

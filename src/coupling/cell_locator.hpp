@@ -28,6 +28,12 @@ class CellLocator {
   // locate(p). The same answer as locate() but for points on a face (either of its cells).
   [[nodiscard]] int locate_near(int near, const Vec2& p) const;
 
+  // locate(p), looked for first in cell `hint` and its neighbours (a particle's cell of the last
+  // gas step: it moves less than a cell in one). A cell that holds p strictly inside is the only
+  // one that holds it, so the answer is always locate()'s; only a miss, or a point on a face,
+  // goes to the grid. A hint of -1 (none) goes to the grid at once.
+  [[nodiscard]] int locate_from(int hint, const Vec2& p) const;
+
   // Whether cell `cell` holds p (the exact test of locate()).
   [[nodiscard]] bool contains(int cell, const Vec2& p) const { return inside(cell, p); }
   // The distance from p to the nearest edge line of convex cell `cell`: positive inside, so a
@@ -39,6 +45,7 @@ class CellLocator {
 
  private:
   [[nodiscard]] bool inside(int cell, const Vec2& p) const;
+  [[nodiscard]] bool strictly_inside(int cell, const Vec2& p) const;
 
   // A face of a cell as the line n . x = offset, n the unit normal into the cell, and the cell
   // on its other side (-1 on the boundary).

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 #include "core/error.hpp"
@@ -30,9 +31,12 @@ VoidFraction::VoidFraction(const mesh::Mesh& mesh, const CellLocator& locator,
   void_fraction_.assign(static_cast<std::size_t>(mesh.n_cells()), 1.0);
 }
 
-void VoidFraction::shares_of(const dem::ParticleStore2& p, std::size_t i, Chunk& out) const {
+void VoidFraction::shares_of(const dem::ParticleStore2& p, std::size_t i, Chunk& out) {
   const Vec2 centre = p.position(i);
-  const int home = locator_.locate(centre);
+  const auto id = static_cast<std::size_t>(p.id[i]);
+  const int home = id < cell_by_id_.size() ? locator_.locate_from(cell_by_id_[id], centre)
+                                           : locator_.locate(centre);
+  if (id < cell_by_id_.size()) cell_by_id_[id] = home;
   const std::size_t first = out.cells.size();
   if (home < 0) {
     ++out.outside;
@@ -64,6 +68,14 @@ void VoidFraction::compute(const dem::ParticleStore2& p) {
   const std::size_t n = p.size();
   const int threads = n >= 2048 ? omp_get_max_threads() : 1;
   chunks_.resize(static_cast<std::size_t>(std::max(threads, 1)));
+  std::int64_t max_id = -1;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p.id[i] < 0) throw Error("void fraction: a particle with a negative id");
+    max_id = std::max(max_id, p.id[i]);
+  }
+  // Ids are numbered from 0 by the fill and the insertion; far sparser ones go without hints.
+  const bool hints = max_id < static_cast<std::int64_t>(64 * (n + 1024));
+  cell_by_id_.resize(hints ? static_cast<std::size_t>(max_id + 1) : 0, -1);
   const std::size_t per_chunk = (n + chunks_.size() - 1) / chunks_.size();
 #pragma omp parallel for schedule(static, 1) num_threads(threads)
   for (std::size_t t = 0; t < chunks_.size(); ++t) {

@@ -73,7 +73,7 @@ class VoidFraction {
     std::vector<std::uint32_t> counts;
     std::size_t outside = 0;
   };
-  void shares_of(const dem::ParticleStore2& p, std::size_t i, Chunk& out) const;
+  void shares_of(const dem::ParticleStore2& p, std::size_t i, Chunk& out);
 
   const mesh::Mesh& mesh_;
   const CellLocator& locator_;
@@ -84,6 +84,9 @@ class VoidFraction {
   std::unique_ptr<CellSmoothing> smoothing_;  // a pointer: the factors do not move
   CellShares shares_;
   std::size_t outside_ = 0;
+  // Each particle's cell in the last compute(), by particle id (-1: none yet): where the search
+  // starts (CellLocator::locate_from). By id, as the DEM reorders its particles.
+  std::vector<int> cell_by_id_;
 };
 
 }  // namespace ember::coupling

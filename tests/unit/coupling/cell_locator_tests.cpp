@@ -85,5 +85,40 @@ TEST(CellLocator, NearSearchAgreesAndFacesLeaveNoGap) {
   }
 }
 
+// locate_from (the void fraction's search from a particle's cell of the last step) gives
+// locate()'s cell whatever the hint: the cell itself, a neighbour's, a far one, none, or a point
+// on a face, where locate() takes the cell listed first and a hint must not change that
+// (reference: locate(), checked against brute force above).
+TEST(CellLocator, SearchFromAHintGivesTheGridsCell) {
+  const auto mesh =
+      mesh::load_mesh(std::filesystem::path(EMBER_SOURCE_DIR) / "cases/quick/bed_with_tube.geo");
+  const CellLocator locator(mesh, 1.25e-3);
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> ux(-0.002, 0.062), uy(-0.002, 0.202), step(-4e-4, 4e-4);
+  std::uniform_int_distribution<int> any_cell(0, mesh.n_cells() - 1);
+  int moved_out = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const Vec2 last{{ux(rng), uy(rng)}};
+    const int hint = locator.locate(last);
+    const Vec2 p{{last[0] + step(rng), last[1] + step(rng)}};
+    const int expected = locator.locate(p);
+    ASSERT_EQ(locator.locate_from(hint, p), expected) << p[0] << " " << p[1];
+    ASSERT_EQ(locator.locate_from(any_cell(rng), p), expected) << p[0] << " " << p[1];
+    ASSERT_EQ(locator.locate_from(-1, p), expected);
+    moved_out += hint >= 0 && expected != hint;
+  }
+  EXPECT_GT(moved_out, 300);  // many steps cross into a neighbour
+  for (int f = 0; f < mesh.n_internal_faces(); ++f) {
+    const auto nodes = mesh.nodes_of_face(f);
+    const Vec3& a = mesh.points[static_cast<std::size_t>(nodes[0])];
+    const Vec3& b = mesh.points[static_cast<std::size_t>(nodes[1])];
+    const Vec2 on{{0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])}};
+    for (int hint :
+         {mesh.owner[static_cast<std::size_t>(f)], mesh.neighbour[static_cast<std::size_t>(f)]}) {
+      ASSERT_EQ(locator.locate_from(hint, on), locator.locate(on)) << f;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace ember::coupling
