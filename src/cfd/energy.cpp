@@ -47,11 +47,14 @@ double EnergySolver::iterate(const FlowSolver& flow, const TurbulenceModel* turb
   const int nc = m.n_cells();
   const double cp = thermal_.specific_heat;
   const CellScalarField& alpha = flow.void_fraction();
-  const FaceScalarField alpha_f = interpolate(m, alpha);
+  FaceScalarField& alpha_f = work_.alpha_f;
+  FaceScalarField& mu_t_f = work_.mu_t_f;
+  alpha_f.resize(static_cast<std::size_t>(m.n_faces()));
+  interpolate(m, alpha, alpha_f);
   // k_eff / c_f = k_f / c_f + mu_t / Pr_t on the faces; the wall function replaces the wall
   // faces' value (without alpha), then alpha multiplies all.
-  FaceScalarField mu_t_f(m.n_faces(), 0.0);
-  if (turbulence) mu_t_f = interpolate(m, turbulence->turbulent_viscosity());
+  mu_t_f.assign(static_cast<std::size_t>(m.n_faces()), 0.0);
+  if (turbulence) interpolate(m, turbulence->turbulent_viscosity(), mu_t_f);
 #pragma omp parallel for schedule(static)
   for (int f = 0; f < m.n_faces(); ++f) {
     gamma_[f] = thermal_.conductivity / cp + mu_t_f[f] / thermal_.prandtl_turbulent;
@@ -63,7 +66,12 @@ double EnergySolver::iterate(const FlowSolver& flow, const TurbulenceModel* turb
 #pragma omp parallel for schedule(static)
   for (int f = 0; f < m.n_faces(); ++f) gamma_[f] *= alpha_f[f];
 
-  CellScalarField source(nc), rho_alpha(nc), rho_alpha_old(nc);
+  CellScalarField& source = work_.source;
+  CellScalarField& rho_alpha = work_.rho_alpha;
+  CellScalarField& rho_alpha_old = work_.rho_alpha_old;
+  for (CellScalarField* c : {&source, &rho_alpha, &rho_alpha_old}) {
+    c->resize(static_cast<std::size_t>(nc));
+  }
 #pragma omp parallel for schedule(static)
   for (int c = 0; c < nc; ++c) {
     source[c] = q_[c] / cp;

@@ -73,6 +73,10 @@ class EnergySolver {
   ScalarTransport t_;
   CellScalarField q_;
   FaceScalarField gamma_;  // of the last iterate, alpha included
+  struct Workspace {       // iterate()'s fields, kept from one step to the next
+    FaceScalarField alpha_f, mu_t_f;
+    CellScalarField source, rho_alpha, rho_alpha_old;
+  } work_;
 };
 
 }  // namespace ember::cfd

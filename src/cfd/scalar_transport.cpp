@@ -95,10 +95,10 @@ double ScalarTransport::iterate(const ScalarEquationTerms& t) {
   relax(settings_.relaxation, phi_, system_);
   const double residual = system_.normalised_residual(m, phi_);
   pattern_.fill(system_, matrix_);
-  Vector x = Eigen::Map<const Vector>(phi_.data(), m.n_cells());
-  const Vector b = Eigen::Map<const Vector>(system_.source.data(), m.n_cells());
-  solver_->solve(matrix_, b, x, settings_.name);
-  Eigen::Map<Vector>(phi_.data(), m.n_cells()) = x;
+  x_ = Eigen::Map<const Vector>(phi_.data(), m.n_cells());
+  b_ = Eigen::Map<const Vector>(system_.source.data(), m.n_cells());
+  solver_->solve(matrix_, b_, x_, settings_.name);
+  Eigen::Map<Vector>(phi_.data(), m.n_cells()) = x_;
   if (settings_.report_final_residual) final_residual_ = system_.normalised_residual(m, phi_);
   update_boundary();
   return residual;

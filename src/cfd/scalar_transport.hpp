@@ -83,6 +83,7 @@ class ScalarTransport {
   CellVectorField grad_;
   double final_residual_ = 0.0;
   CellScalarField phi_at_update_;  // phi when the boundary values and gradient were last made
+  Vector x_, b_;                   // the solve's unknown and right-hand side, kept between steps
 };
 
 // One condition per patch, in patch order; InputError for a missing or unknown patch.

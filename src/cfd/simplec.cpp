@@ -180,13 +180,21 @@ Vec3 FlowSolver::boundary_velocity(int face) const {
 
 std::array<CellVectorField, 3> FlowSolver::velocity_gradient() {
   std::array<CellVectorField, 3> grad;
+  velocity_gradient(grad);
+  return grad;
+}
+
+void FlowSolver::velocity_gradient(std::array<CellVectorField, 3>& grad) {
+  const auto nc = static_cast<std::size_t>(mesh_->n_cells());
+  velocity_component_.resize(nc);
   for (int k = 0; k < mesh_->dimension; ++k) {
     velocity_boundary(k);
-    const CellScalarField uk = component(u_, k);
-    grad[k] = velocity_gradient_->compute(uk, velocity_bc_[k].face_values(*mesh_, uk));
+    component_into(u_, k, velocity_component_);
+    grad[k].resize(nc);
+    velocity_gradient_->compute(velocity_component_,
+                                velocity_bc_[k].face_values(*mesh_, velocity_component_), grad[k]);
   }
-  for (int k = mesh_->dimension; k < 3; ++k) grad[k].assign(mesh_->n_cells(), Vec3{});
-  return grad;
+  for (int k = mesh_->dimension; k < 3; ++k) grad[k].assign(nc, Vec3{});
 }
 
 void FlowSolver::initialise_flux() {

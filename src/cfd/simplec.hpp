@@ -106,6 +106,8 @@ class FlowSolver {
   // Least-squares gradients of the velocity components (grad u_k for k < dimension), from the
   // current velocity and its boundary values.
   [[nodiscard]] std::array<CellVectorField, 3> velocity_gradient();
+  // The same into existing arrays (resized to n_cells() if they are not).
+  void velocity_gradient(std::array<CellVectorField, 3>& grad);
   // Pressure on the boundary faces (n_boundary_faces).
   [[nodiscard]] std::vector<double> boundary_pressure() const;
 
@@ -201,6 +203,7 @@ class FlowSolver {
   void flux_of_hbya(bool transient, double time_step);
   std::array<MomentumComponent, 3> momentum_;
   mutable std::vector<double> balance_;  // of continuity_error()
+  CellScalarField velocity_component_;   // of velocity_gradient()
 };
 
 }  // namespace ember::cfd

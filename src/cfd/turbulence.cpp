@@ -237,8 +237,11 @@ class KEpsilon final : public TurbulenceModel {
     CellScalarField& eps = eps_.values();
 
     // G_k = mu_t 2 S_ij S_ij (standard), or mu_t S Omega (Kato-Launder).
-    const std::array<CellVectorField, 3> grad = flow.velocity_gradient();
-    CellScalarField production(nc);
+    Workspace& work = work_;
+    work.resize(m);
+    std::array<CellVectorField, 3>& grad = work.grad;
+    flow.velocity_gradient(grad);
+    CellScalarField& production = work.production;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < nc; ++i) {
       const std::array<Vec3, 3> g{grad[0][i], grad[1][i], dim > 2 ? grad[2][i] : Vec3{}};
@@ -248,8 +251,12 @@ class KEpsilon final : public TurbulenceModel {
       production[i] = std::min(mu_t_[i] * per_mu_t, settings_.production_limit * rho * eps[i]);
     }
     // Wall cells: G_k from the wall shear and eps fixed, averaged over the cell's wall faces.
-    std::vector<double> wall_g(nc, 0.0), wall_eps(nc, 0.0);
-    std::vector<int> wall_count(nc, 0);
+    std::vector<double>& wall_g = work.wall_g;
+    std::vector<double>& wall_eps = work.wall_eps;
+    std::vector<int>& wall_count = work.wall_count;
+    std::ranges::fill(wall_g, 0.0);
+    std::ranges::fill(wall_eps, 0.0);
+    std::ranges::fill(wall_count, 0);
     const double cmu25 = std::pow(c.c_mu, 0.25);
     for (const WallFace& w : walls_) {
       const double uk = cmu25 * std::sqrt(k[w.cell]);
@@ -267,9 +274,12 @@ class KEpsilon final : public TurbulenceModel {
       }
     }
 
-    const FaceScalarField alpha_f = interpolate(m, alpha);
-    const FaceScalarField mu_t_f = interpolate(m, mu_t_);
-    CellScalarField rho_alpha(nc), rho_alpha_old(nc);
+    FaceScalarField& alpha_f = work.alpha_f;
+    FaceScalarField& mu_t_f = work.mu_t_f;
+    interpolate(m, alpha, alpha_f);
+    interpolate(m, mu_t_, mu_t_f);
+    CellScalarField& rho_alpha = work.rho_alpha;
+    CellScalarField& rho_alpha_old = work.rho_alpha_old;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < nc; ++i) {
       rho_alpha[i] = rho * alpha[i];
@@ -282,10 +292,11 @@ class KEpsilon final : public TurbulenceModel {
     terms.rho_alpha_old = rho_alpha_old;
 
     // Eq. 21: S = alpha G_k - alpha rho (eps/k) k, the sink implicit in k (Patankar Sec. 7.2).
-    FaceScalarField gamma(m.n_faces());
+    FaceScalarField& gamma = work.gamma;
 #pragma omp parallel for schedule(static)
     for (int f = 0; f < m.n_faces(); ++f) gamma[f] = alpha_f[f] * (mu + mu_t_f[f] / c.sigma_k);
-    CellScalarField s_e(nc), s_i(nc);
+    CellScalarField& s_e = work.s_e;
+    CellScalarField& s_i = work.s_i;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < nc; ++i) {
       s_e[i] = alpha[i] * production[i];
@@ -323,7 +334,8 @@ class KEpsilon final : public TurbulenceModel {
 
     // mu_eff on the faces; wall faces get the wall-function viscosity.
     FaceScalarField& mu_eff = flow.effective_viscosity();
-    const FaceScalarField mu_t_new = interpolate(m, mu_t_);
+    FaceScalarField& mu_t_new = work.mu_t_f;  // free again: the new mu_t on the faces
+    interpolate(m, mu_t_, mu_t_new);
 #pragma omp parallel for schedule(static)
     for (int f = 0; f < m.n_faces(); ++f) mu_eff[f] = mu + mu_t_new[f];
     for (const WallFace& w : walls_) {
@@ -368,6 +380,25 @@ class KEpsilon final : public TurbulenceModel {
     }
   }
 
+  // correct()'s fields, kept from one step to the next (no allocation in the time loop).
+  struct Workspace {
+    std::array<CellVectorField, 3> grad;
+    CellScalarField production, wall_g, wall_eps, rho_alpha, rho_alpha_old, s_e, s_i;
+    std::vector<int> wall_count;
+    FaceScalarField alpha_f, mu_t_f, gamma;
+    void resize(const mesh::Mesh& m) {
+      const auto nc = static_cast<std::size_t>(m.n_cells());
+      for (CellScalarField* c :
+           {&production, &wall_g, &wall_eps, &rho_alpha, &rho_alpha_old, &s_e, &s_i}) {
+        c->resize(nc);
+      }
+      wall_count.resize(nc);
+      for (FaceScalarField* f : {&alpha_f, &mu_t_f, &gamma}) {
+        f->resize(static_cast<std::size_t>(m.n_faces()));
+      }
+    }
+  };
+
   bool kato_launder_;  // production mu_t S Omega in place of mu_t S^2
   const mesh::Mesh* mesh_;
   FluidProperties fluid_;
@@ -375,6 +406,7 @@ class KEpsilon final : public TurbulenceModel {
   ScalarTransport k_, eps_;
   CellScalarField mu_t_;
   std::vector<WallFace> walls_;
+  Workspace work_;
 };
 
 struct TurbulenceEntry {
