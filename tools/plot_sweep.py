@@ -5,6 +5,11 @@
 Usage:
     plot_sweep.py RUN_FOLDER [RUN_FOLDER ...] [-o OUT_FOLDER]
     plot_sweep.py PARENT_FOLDER [-o OUT_FOLDER]    (its sub-folders that hold a summary.json)
+    plot_sweep.py SWEEP.csv [RUN_FOLDER ...] -o OUT_FOLDER
+
+A .csv among the inputs is a sweep.csv written earlier: its rows join those of the run folders,
+so that a figure can be redrawn with a new run when the earlier runs' folders are gone (a row of
+a run that is also named as a folder is replaced by the folder's).
 
 For each run: the tube averages from summary.json ("tube": solids_fraction, h_gas, h_particle,
 samples...), the inlet gas velocity and the particle diameter from summary.json when it has them
@@ -165,6 +170,27 @@ def read_run(folder):
     return row
 
 
+def read_table(path):
+    """The rows of a sweep.csv written earlier, numbers as numbers (empty cells: None)."""
+    rows = []
+    with open(path, newline="") as f:
+        for record in csv.DictReader(f):
+            row = {}
+            for key, text in record.items():
+                if key not in COLUMNS:
+                    continue
+                if text is None or text == "":
+                    row[key] = None
+                elif key in ("case", "folder"):
+                    row[key] = text
+                else:
+                    number = float(text)
+                    row[key] = int(number) if key in ("paper_case", "samples") else number
+            rows.append(row)
+    print(f"{path}: {len(rows)} earlier runs")
+    return rows
+
+
 def run_folders(paths):
     """The run folders named, or the sub-folders of a single parent folder that hold a run."""
     paths = [pathlib.Path(p) for p in paths]
@@ -180,7 +206,7 @@ def run_folders(paths):
 def plottable(row):
     """Whether a row can go into the figures: parameters known and averages sampled."""
     return row["inlet_velocity"] is not None and row["particle_diameter"] is not None and \
-        row.get("samples", 0) > 0
+        (row.get("samples") or 0) > 0
 
 
 def draw_figure(rows, x_of, x_label, title, missing, out):
@@ -220,13 +246,19 @@ def main(argv=None):
     parser.add_argument("runs", nargs="+", help="run folders, or one folder holding them")
     parser.add_argument("-o", "--output", help="folder for fig14.png, fig15.png and sweep.csv")
     args = parser.parse_args(argv)
-    folders, parent = run_folders(args.runs)
+    tables = [p for p in args.runs if p.endswith(".csv")]
+    earlier = [row for t in tables for row in read_table(t)]
+    named = [p for p in args.runs if not p.endswith(".csv")]
+    if not named and not args.output:
+        sys.exit("plot_sweep.py: with only sweep.csv inputs, -o OUT_FOLDER is needed")
+    folders, parent = run_folders(named) if named else ([], None)
     out = pathlib.Path(args.output) if args.output else parent
     out.mkdir(parents=True, exist_ok=True)
     rows = [r for r in (read_run(f) for f in folders) if r is not None]
+    rows = [r for r in earlier if r.get("case") not in {n["case"] for n in rows}] + rows
     write_table(rows, out / "sweep.csv")
     for r in rows:
-        if r.get("samples", 0) <= 0:
+        if (r.get("samples") or 0) <= 0:
             print(f"{r['folder']}: no samples in the tube averages yet; left out of the figures")
 
     good = [r for r in rows if plottable(r)]

@@ -149,7 +149,8 @@ TEST(PlotTube, DrawsProbesAndProfilePngs) {
 }
 
 // tools/plot_sweep.py on a parent folder holding two of the five cases: the velocity and the
-// diameter come from the resolved case in run.log, the missing cases are named.
+// diameter come from the resolved case in run.log, the missing cases are named; then from the
+// sweep.csv it wrote plus one run folder, whose row replaces the table's.
 TEST(PlotSweep, DrawsFiguresAndTableFromASubsetOfCases) {
   const std::string python = python_with_matplotlib();
   if (python.empty()) GTEST_SKIP() << "no python3 with numpy and matplotlib";
@@ -189,6 +190,26 @@ TEST(PlotSweep, DrawsFiguresAndTableFromASubsetOfCases) {
   const std::string table = test::read_bytes(folder / "runs" / "sweep.csv");
   EXPECT_NE(table.find("case1,1,"), std::string::npos) << table;
   EXPECT_NE(table.find(",1.2,0.0015,200000,"), std::string::npos) << table;
+
+  // Redrawn from that sweep.csv with case 4's folder again, after its run moved on (h gas 70 ->
+  // 72): the table's case 1 stays, case 4 is the folder's.
+  std::ofstream(folder / "runs" / "case4" / "summary.json")
+      << "{\"case\": \"case4\", \"time\": 20, \"tube\": {\"statistics_start\": 10, "
+      << "\"statistics_end\": 20, \"samples\": 200001, \"wall_temperature\": 373, "
+      << "\"bed_temperature\": 300, \"solids_fraction\": 0.3, \"h_gas\": 72.0, "
+      << "\"h_particle\": 1.2}}\n";
+  const auto redrawn = folder / "redrawn";
+  ASSERT_EQ(run_tool(python, "plot_sweep.py",
+                     (folder / "runs" / "sweep.csv").string() + " " +
+                         (folder / "runs" / "case4").string() + " -o " + redrawn.string(),
+                     folder),
+            0)
+      << test::read_bytes(folder / "log.txt");
+  expect_png(redrawn / "fig15.png", 20'000u);
+  const std::string merged = test::read_bytes(redrawn / "sweep.csv");
+  EXPECT_NE(merged.find("case1,1,"), std::string::npos) << merged;
+  EXPECT_NE(merged.find(",200001,10,20,373,300,0.3,72.0,"), std::string::npos) << merged;
+  EXPECT_EQ(merged.find("\ncase4,"), merged.rfind("\ncase4,")) << merged;  // one row of case 4
 }
 
 }  // namespace
