@@ -38,26 +38,28 @@ CellSmoothing::CellSmoothing(const mesh::Mesh& mesh, double sigma) : mesh_(mesh)
 }
 
 void CellSmoothing::smooth(std::span<double> phi) {
-  const std::array<std::span<double>, 1> one{phi};
-  smooth(one);
+  if (work_.empty()) work_.resize(1);
+  smooth_one(phi, work_[0]);
 }
 
 void CellSmoothing::smooth(std::span<const std::span<double>> fields) {
-  const int nc = mesh_.n_cells();
   const auto n = static_cast<int>(fields.size());
   if (work_.size() < fields.size()) work_.resize(fields.size());
-    // One field per thread: the solves only read the factors, and each field has its own work
-    // vectors, so the result does not depend on the thread count.
-#pragma omp parallel for schedule(static, 1) \
-    num_threads(std::max(1, std::min(n, omp_get_max_threads())))
+  // One field per thread: the solves only read the factors, and each field has its own work
+  // vectors, so the result does not depend on the thread count.
+  const int threads = std::max(1, std::min(n, omp_get_max_threads()));
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
   for (int k = 0; k < n; ++k) {
-    const std::span<double> phi = fields[static_cast<std::size_t>(k)];
-    Work& w = work_[static_cast<std::size_t>(k)];
-    w.rhs.resize(nc);
-    for (int c = 0; c < nc; ++c) w.rhs[c] = mesh_.cell_volumes[c] * phi[c];
-    w.solution = factors_.solve(w.rhs);
-    for (int c = 0; c < nc; ++c) phi[c] = w.solution[c];
+    smooth_one(fields[static_cast<std::size_t>(k)], work_[static_cast<std::size_t>(k)]);
   }
+}
+
+void CellSmoothing::smooth_one(std::span<double> phi, Work& w) const {
+  const int nc = mesh_.n_cells();
+  w.rhs.resize(nc);
+  for (int c = 0; c < nc; ++c) w.rhs[c] = mesh_.cell_volumes[c] * phi[c];
+  w.solution = factors_.solve(w.rhs);
+  for (int c = 0; c < nc; ++c) phi[c] = w.solution[c];
 }
 
 }  // namespace ember::coupling

@@ -48,6 +48,7 @@ class CellSmoothing {
     cfd::Vector rhs, solution;
   };
   std::vector<Work> work_;  // one per field of a smooth() call
+  void smooth_one(std::span<double> phi, Work& w) const;
 };
 
 }  // namespace ember::coupling
