@@ -188,7 +188,7 @@ std::vector<ScalarBoundarySpec> scalar_specs(const std::vector<TurbulenceBoundar
 class KEpsilon final : public TurbulenceModel {
  public:
   KEpsilon(const mesh::Mesh& m, const FluidProperties& fluid,
-           const std::vector<TurbulenceBoundarySpec>& specs, TurbulenceSettings settings,
+           const std::vector<TurbulenceBoundarySpec>& specs, const TurbulenceSettings& settings,
            bool kato_launder = false)
       : kato_launder_(kato_launder),
         mesh_(&m),
@@ -437,13 +437,14 @@ const std::array<TurbulenceEntry, 3> kTurbulenceModels{{
 
 std::vector<std::string> turbulence_model_names() {
   std::vector<std::string> names;
+  names.reserve(kTurbulenceModels.size());
   for (const auto& e : kTurbulenceModels) names.emplace_back(e.name);
   return names;
 }
 
 std::unique_ptr<TurbulenceModel> make_turbulence_model(
     const std::string& name, const mesh::Mesh& m, const FluidProperties& fluid,
-    const std::vector<TurbulenceBoundarySpec>& boundaries, TurbulenceSettings settings) {
+    const std::vector<TurbulenceBoundarySpec>& boundaries, const TurbulenceSettings& settings) {
   for (const auto& e : kTurbulenceModels) {
     if (e.name == name) return e.make(m, fluid, boundaries, settings);
   }

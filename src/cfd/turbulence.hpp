@@ -145,7 +145,7 @@ class TurbulenceModel {
 
 [[nodiscard]] std::unique_ptr<TurbulenceModel> make_turbulence_model(
     const std::string& name, const mesh::Mesh& m, const FluidProperties& fluid,
-    const std::vector<TurbulenceBoundarySpec>& boundaries, TurbulenceSettings settings = {});
+    const std::vector<TurbulenceBoundarySpec>& boundaries, const TurbulenceSettings& settings = {});
 [[nodiscard]] std::vector<std::string> turbulence_model_names();
 
 }  // namespace ember::cfd

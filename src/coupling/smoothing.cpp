@@ -43,12 +43,11 @@ void CellSmoothing::smooth(std::span<double> phi) {
 }
 
 void CellSmoothing::smooth(std::span<const std::span<double>> fields) {
-  const auto n = static_cast<int>(fields.size());
-  if (work_.size() < fields.size()) work_.resize(fields.size());
   // One field per thread: the solves only read the factors, and each field has its own work
   // vectors, so the result does not depend on the thread count.
-  const int threads = std::max(1, std::min(n, omp_get_max_threads()));
-#pragma omp parallel for schedule(static, 1) num_threads(threads)
+  const auto n = static_cast<int>(fields.size());
+  if (work_.size() < fields.size()) work_.resize(fields.size());
+#pragma omp parallel for schedule(static, 1) num_threads(std::clamp(n, 1, omp_get_max_threads()))
   for (int k = 0; k < n; ++k) {
     smooth_one(fields[static_cast<std::size_t>(k)], work_[static_cast<std::size_t>(k)]);
   }
