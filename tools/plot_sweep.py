@@ -255,7 +255,8 @@ def main(argv=None):
     out = pathlib.Path(args.output) if args.output else parent
     out.mkdir(parents=True, exist_ok=True)
     rows = [r for r in (read_run(f) for f in folders) if r is not None]
-    rows = [r for r in earlier if r.get("case") not in {n["case"] for n in rows}] + rows
+    from_folders = {r["case"] for r in rows}
+    rows = [r for r in earlier if r.get("case") not in from_folders] + rows
     write_table(rows, out / "sweep.csv")
     for r in rows:
         if (r.get("samples") or 0) <= 0:

@@ -17,14 +17,9 @@ using FaceScalarField = std::vector<double>;  // n_faces; a flux is positive out
 
 // Linear interpolation to the faces, phi_f = w phi_P + (1 - w) phi_N (Ferziger & Peric Eq.
 // 4.18); boundary faces take the owner value (callers that know a boundary value overwrite it).
-// The same into an existing array of n_faces() (no allocation: for the time loop).
-inline void interpolate(const mesh::Mesh& m, std::span<const double> cell, std::span<double> face) {
-  for (int f = 0; f < m.n_internal_faces(); ++f) {
-    const double w = m.face_weights[f];
-    face[f] = w * cell[m.owner[f]] + (1.0 - w) * cell[m.neighbour[f]];
-  }
-  for (int f = m.n_internal_faces(); f < m.n_faces(); ++f) face[f] = cell[m.owner[f]];
-}
+// The same into an existing array of n_faces() (no allocation: for the time loop); the faces
+// on the OpenMP threads (fields.cpp), each on its own, so the result is the same on any number.
+void interpolate(const mesh::Mesh& m, std::span<const double> cell, std::span<double> face);
 [[nodiscard]] inline FaceScalarField interpolate(const mesh::Mesh& m,
                                                  std::span<const double> cell) {
   FaceScalarField face(m.n_faces());

@@ -43,21 +43,6 @@ namespace {
   return value;
 }
 
-// face = linear interpolation of cell (fields.hpp's interpolate) into an existing array.
-void interpolate_into(const mesh::Mesh& m, std::span<const double> cell, std::span<double> face) {
-  const int ni = m.n_internal_faces();
-  const int nf = m.n_faces();
-#pragma omp parallel for schedule(static)
-  for (int f = 0; f < nf; ++f) {
-    if (f < ni) {
-      const double w = m.face_weights[f];
-      face[f] = w * cell[m.owner[f]] + (1.0 - w) * cell[m.neighbour[f]];
-    } else {
-      face[f] = cell[m.owner[f]];
-    }
-  }
-}
-
 // out = component k of v (fields.hpp's component) into an existing array.
 void component_into(std::span<const Vec3> v, int k, std::span<double> out) {
   const auto n = static_cast<std::ptrdiff_t>(v.size());
@@ -374,8 +359,8 @@ FlowIterationReport FlowSolver::iterate(double time_step) {
   Workspace& work = work_;
 
   // Face void fraction and effective viscosity alpha mu_eff (Eq. 19).
-  interpolate_into(m, alpha_, work.alpha_f);
-  interpolate_into(m, alpha_old_, work.alpha_old_f);
+  interpolate(m, alpha_, work.alpha_f);
+  interpolate(m, alpha_old_, work.alpha_old_f);
   const FaceScalarField& alpha_f = work.alpha_f;
   FaceScalarField& gamma = work.gamma;
 #pragma omp parallel for schedule(static)
@@ -440,7 +425,7 @@ FlowIterationReport FlowSolver::iterate(double time_step) {
   // The pressure equation's matrix, Laplacian coefficient alpha_f rho rAtU_f, assembled with
   // the pressure of the start of the iteration (grad_p_old) for the first corrector.
   FaceScalarField& gamma_p = work.gamma_p;
-  interpolate_into(m, r_atu, gamma_p);
+  interpolate(m, r_atu, gamma_p);
 #pragma omp parallel for schedule(static)
   for (int f = 0; f < nf; ++f) gamma_p[f] *= rho * alpha_f[f];
   LinearSystem& system = work.system;
