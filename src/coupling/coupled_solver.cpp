@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <exception>
 
 #include "core/error.hpp"
@@ -255,14 +256,17 @@ void CoupledSolver::advance_gas() {
   }
 }
 
-void CoupledSolver::advance_particles() {
-  std::fill(feature_heat_.begin(), feature_heat_.end(), 0.0);
-  for (int s = 0; s < settings_.dem_steps; ++s) {
+int CoupledSolver::advance_particles(int done, const std::atomic<bool>* stop) {
+  if (done == 0) std::fill(feature_heat_.begin(), feature_heat_.end(), 0.0);
+  int s = done;
+  for (; s < settings_.dem_steps; ++s) {
+    if (stop != nullptr && stop->load(std::memory_order_acquire)) return s;
     dem_->step();
     const std::vector<double>& q = dem_->feature_heat_rate();
     for (std::size_t f = 0; f < q.size(); ++f) feature_heat_[f] += q[f];
   }
   for (double& q : feature_heat_) q /= settings_.dem_steps;
+  return s;
 }
 
 void CoupledSolver::compute_void_fraction() {
@@ -290,29 +294,30 @@ void CoupledSolver::step() {
   seconds_.exchange += clock.seconds();
   clock.restart();
   const int threads = omp_get_max_threads();
-  // The DEM sub-steps, then step 1 of the next gas step on the particles' new positions: the gas
-  // step has taken its void fraction and sources already (load_gas_sources), so the two share
-  // nothing.
-  const auto particles_then_void_fraction = [this] {
+  if (threads < 2) {
     Stopwatch part_clock;
-    advance_particles();
-    const double dem_seconds = part_clock.seconds();
+    advance_particles(0, nullptr);
+    seconds_.dem += part_clock.seconds();
     part_clock.restart();
     compute_void_fraction();
-    return std::array<double, 2>{dem_seconds, part_clock.seconds()};
-  };
-  std::array<double, 2> dem_seconds{};
-  if (threads < 2) {
-    dem_seconds = particles_then_void_fraction();
-    Stopwatch gas_clock;
+    seconds_.locate_and_void_fraction += part_clock.seconds();
+    part_clock.restart();
     advance_gas();
-    seconds_.gas += gas_clock.seconds();
+    seconds_.gas += part_clock.seconds();
   } else {
     // Steps 3 and 4 side by side: the gas on one thread, the DEM on the others (a nested team
-    // when there are more than two). An exception may not leave a parallel region: it is
-    // carried out and rethrown.
+    // when there are more than two). The gas step has taken its void fraction and sources
+    // already (load_gas_sources), so the two share nothing. When the DEM's sub-steps are done
+    // first, step 1 of the next gas step (the particles' new positions) follows on the DEM's
+    // threads; when the gas is done first, the DEM stops at the end of its sub-step and the
+    // rest of the sub-steps and step 1 run after, on all the threads. The DEM sums in a fixed
+    // order whatever the team, so where the hand-over falls does not change a bit.
+    // An exception may not leave a parallel region: it is carried out and rethrown.
     std::exception_ptr dem_failure, gas_failure;
-    double gas_seconds = 0;
+    std::atomic<bool> gas_done{false};
+    int dem_steps_done = 0;
+    bool void_fraction_done = false;
+    double dem_seconds = 0, void_fraction_seconds = 0, gas_seconds = 0;
     const int levels = omp_get_max_active_levels();
     omp_set_max_active_levels(threads > 2 ? 2 : 1);
     // One part on a team of `team` threads, its exception kept.
@@ -328,24 +333,48 @@ void CoupledSolver::step() {
     {
 #pragma omp section
       run(
-          threads - 1, [&] { dem_seconds = particles_then_void_fraction(); }, dem_failure);
+          threads - 1,
+          [&] {
+            Stopwatch part_clock;
+            dem_steps_done = advance_particles(0, &gas_done);
+            dem_seconds = part_clock.seconds();
+            if (dem_steps_done == settings_.dem_steps && !gas_done.load()) {
+              part_clock.restart();
+              compute_void_fraction();
+              void_fraction_seconds = part_clock.seconds();
+              void_fraction_done = true;
+            }
+          },
+          dem_failure);
 #pragma omp section
       run(
           1,
           [&] {
             const Stopwatch gas_clock;
-            advance_gas();
+            try {
+              advance_gas();
+            } catch (...) {
+              gas_done.store(true, std::memory_order_release);
+              throw;
+            }
             gas_seconds = gas_clock.seconds();
+            gas_done.store(true, std::memory_order_release);
           },
           gas_failure);
     }
     omp_set_max_active_levels(levels);
     if (dem_failure) std::rethrow_exception(dem_failure);
     if (gas_failure) std::rethrow_exception(gas_failure);
+    Stopwatch part_clock;
+    if (dem_steps_done < settings_.dem_steps) advance_particles(dem_steps_done, nullptr);
+    dem_seconds += part_clock.seconds();
+    part_clock.restart();
+    if (!void_fraction_done) compute_void_fraction();
+    void_fraction_seconds += part_clock.seconds();
+    seconds_.dem += dem_seconds;
+    seconds_.locate_and_void_fraction += void_fraction_seconds;
     seconds_.gas += gas_seconds;
   }
-  seconds_.dem += dem_seconds[0];
-  seconds_.locate_and_void_fraction += dem_seconds[1];
   seconds_.dem_and_gas += clock.seconds();
   seconds_.step += step_clock.seconds();
 }

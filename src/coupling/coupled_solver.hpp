@@ -32,6 +32,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <memory>
 #include <optional>
 #include <string>
@@ -90,7 +91,8 @@ struct ExchangeBalance {
 // Wall time spent in each part of the steps so far [s].
 // Steps 3 and 4 run side by side on two or more threads (CoupledSolver::step), and step 1 of
 // the next gas step follows step 3 on the DEM's threads: then `dem`, `gas` and
-// `locate_and_void_fraction` are each part's own time, `dem_and_gas` the wall time of the pair
+// `locate_and_void_fraction` are each part's own time (the DEM's and step 1's including what
+// runs on all the threads after the gas is done), `dem_and_gas` the wall time of the pair
 // (DEM and void fraction beside the gas), and `step` the wall time of the whole steps, less than
 // the sum of the parts; on one thread the parts add up.
 struct PhaseSeconds {
@@ -156,8 +158,10 @@ class CoupledSolver {
   void reconstruct_gas_velocity();
   void exchange_with_particles();
   void smooth_sources(CellSmoothing& smoothing);
-  void advance_particles();  // step 3
-  void advance_gas();        // step 4
+  // Step 3 from sub-step `done` on; stops before a sub-step once *stop is set. Returns the
+  // sub-steps done so far (dem_steps when complete).
+  int advance_particles(int done, const std::atomic<bool>* stop);
+  void advance_gas();  // step 4
   // The void fraction and the exchange's sources into the gas solvers, ahead of step 4.
   void load_gas_sources();
   // Step 1, and the positions it is of (void_fraction_is_current()).
