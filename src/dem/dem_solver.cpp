@@ -508,6 +508,12 @@ void DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step) 
 #pragma omp parallel for schedule(dynamic, 1) if (n >= kThreadedMin) reduction(+ : pp_contacts)
     for (std::ptrdiff_t hb = 0; hb < half; ++hb) {
       const std::size_t band = 2 * static_cast<std::size_t>(hb) + parity;
+      // The damping of the last pair, kept while the pairs have the same masses and inertias
+      // (in a bed of one bead size, all of them): two square roots and two divisions a contact
+      // saved, the result the same to the bit.
+      std::array<double, 4> damped_pair{-1.0, -1.0, -1.0, -1.0};
+      ContactDamping eta{};
+      double effective_mass = 0, rolling_inertia = 0;
       for (std::uint32_t i = band_start_[band]; i < band_start_[band + 1]; ++i) {
         const PackedParticle& a = pk[i];
         Load acc = load[i];
@@ -537,16 +543,22 @@ void DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step) 
           in.relative_velocity = (Vec2{{a.vx, a.vy}} + cross(a.omega, li * nrm)) -
                                  (Vec2{{b.vx, b.vy}} + cross(b.omega, -lj * nrm));
           in.relative_omega = a.omega - b.omega;
-          in.effective_mass = a.mass * b.mass / (a.mass + b.mass);
-          in.rolling_inertia = 0;
-          if (rolling) {
-            const double ii = p_.inertia[i] + a.mass * a.radius * a.radius;
-            const double ij = p_.inertia[j] + b.mass * b.radius * b.radius;
-            in.rolling_inertia = ii * ij / (ii + ij);  // Ai et al. 2011, Eq. 18
+          const double ii = p_.inertia[i] + a.mass * a.radius * a.radius;
+          const double ij = p_.inertia[j] + b.mass * b.radius * b.radius;
+          const std::array<double, 4> pair{a.mass, b.mass, ii, ij};
+          if (pair != damped_pair) {
+            effective_mass = a.mass * b.mass / (a.mass + b.mass);
+            rolling_inertia = rolling ? ii * ij / (ii + ij) : 0.0;  // Ai et al. 2011, Eq. 18
+            in.effective_mass = effective_mass;
+            in.rolling_inertia = rolling_inertia;
+            eta = law.damping(in);
+            damped_pair = pair;
           }
+          in.effective_mass = effective_mass;
+          in.rolling_inertia = rolling_inertia;
           in.time_step = dt;
           ContactHistory h{{{nbr_tx_[k], nbr_ty_[k]}}, nbr_roll_[k]};
-          const ContactOutput out = law(in, h);
+          const ContactOutput out = law(in, eta, h);
           nbr_tx_[k] = h.tangential_displacement[0];
           nbr_ty_[k] = h.tangential_displacement[1];
           nbr_roll_[k] = h.rolling_angle;

@@ -61,6 +61,15 @@ struct ContactInput {
   double time_step;
 };
 
+// The damping coefficients of one pair of bodies: they depend on the bodies' masses and
+// inertias only, so a driver may compute them once for all the pairs of one kind (a bed of one
+// bead size has one kind of pair, and one of particle and wall).
+struct ContactDamping {
+  double normal;      // eta_n [kg/s]
+  double tangential;  // eta_t [kg/s]
+  double rolling;     // eta_r [kg m^2/s]
+};
+
 struct ContactOutput {
   Vec2 normal_force;      // on the first body
   Vec2 tangential_force;  // on the first body
@@ -102,19 +111,31 @@ class LinearSpringDashpot {
   [[nodiscard]] double damping_ratio() const { return zeta_; }
   [[nodiscard]] bool has_rolling_friction() const { return fr_ > 0; }
 
+  // The damping coefficients for in.effective_mass and in.rolling_inertia.
+  [[nodiscard]] ContactDamping damping(const ContactInput& in) const {
+    // eta = 2 zeta sqrt(m k) for both springs: one sqrt(m*) serves the two.
+    const double sqrt_m = std::sqrt(in.effective_mass);
+    return {normal_damping_ * sqrt_m, tangential_damping_ * sqrt_m,
+            kr_ > 0 ? damping(zeta_r_, in.rolling_inertia, kr_) : 0.0};
+  }
+
   // One contact: updates the history and returns the loads on the first body.
-  // Written for the hot loop: one square root in the common (sticking, elastic-rolling-free)
+  [[gnu::always_inline]] inline ContactOutput operator()(const ContactInput& in,
+                                                         ContactHistory& h) const {
+    return (*this)(in, damping(in), h);
+  }
+  // The same with the pair's damping given (damping(in) of an equal pair).
+  // Written for the hot loop: no square root in the common (sticking, elastic-rolling-free)
   // path besides those of the geometry, squared norms compared where a norm is not needed.
   [[gnu::always_inline]] inline ContactOutput operator()(const ContactInput& in,
+                                                         const ContactDamping& eta,
                                                          ContactHistory& h) const {
     const Vec2 n = in.normal;
     const double vn = dot(in.relative_velocity, n);
     const Vec2 vt = in.relative_velocity - vn * n;
-    // eta = 2 zeta sqrt(m k) for both springs: one sqrt(m*) serves the two.
-    const double sqrt_m = std::sqrt(in.effective_mass);
 
     // Eq. 5: overlap pushes the first body away from the second (along -n).
-    const double fn_magnitude = kn_ * in.overlap + normal_damping_ * sqrt_m * vn;  // >0 repulsive
+    const double fn_magnitude = kn_ * in.overlap + eta.normal * vn;  // >0 repulsive
     ContactOutput out;
     out.normal_force = -fn_magnitude * n;
     const double fn_abs = std::abs(fn_magnitude);
@@ -125,7 +146,7 @@ class LinearSpringDashpot {
     Vec2 delta_t = h.tangential_displacement;
     delta_t -= dot(delta_t, n) * n;
     delta_t += in.time_step * vt;
-    const double eta_t = tangential_damping_ * sqrt_m;
+    const double eta_t = eta.tangential;
     Vec2 ft = -kt_ * delta_t - eta_t * vt;
     // Eqs. 8, 10: Coulomb limit. The spring is reset to the stretch that the sliding force
     // implies, so that sliding stops smoothly when the drive goes away.
@@ -148,7 +169,7 @@ class LinearSpringDashpot {
         torque = std::copysign(torque_max, torque);
         alpha = -torque / kr_;
       } else {
-        torque -= damping(zeta_r_, in.rolling_inertia, kr_) * in.relative_omega;
+        torque -= eta.rolling * in.relative_omega;
       }
       h.rolling_angle = alpha;
       out.rolling_torque = torque;
