@@ -8,8 +8,9 @@
 # With --repeat N each thread count runs N times, interleaved (1 2 1 2 ...), and the median of
 # the simulated seconds per wall hour and of each part's share is printed after the runs.
 # The packed bed is made once by cases/paper/case1.yaml itself (`--until 0`: fill and settle on
-# the case's own mesh, 0.25 mm cells on the tube; about two minutes) and kept as
-# runs/bench/case1_case_bed.h5 (`ember bench dem` and LAMMPS use case1_fill.yaml's bed, on the
+# the case's own mesh; about two minutes) and kept as runs/bench/case1_case_bed_<key>.h5, the key
+# a checksum of case1.yaml and the mesh file, so that a changed case fills a new bed
+# (`ember bench dem` and LAMMPS use case1_fill.yaml's bed, on the
 # 1.5 mm tube of the DEM benchmarks). Issue 4's target: the full 20 s of Case 1 in an hour (20 simulated
 # seconds per wall hour) on this 2-core machine. Needs a build (bash tools/quickstart.sh).
 set -euo pipefail
@@ -30,7 +31,8 @@ ember=build/ember
 [ -x "$ember" ] || { echo "case1.sh: no $ember; run bash tools/quickstart.sh first" >&2; exit 2; }
 
 work=runs/bench
-bed="$work/case1_case_bed.h5"
+key=$(cat cases/paper/case1.yaml cases/paper/bed_with_tube.geo | md5sum | cut -c1-8)
+bed="$work/case1_case_bed_$key.h5"
 if [ ! -f "$bed" ]; then
   echo "== filling the Case 1 bed (once): $ember run cases/paper/case1.yaml --until 0"
   OMP_WAIT_POLICY=PASSIVE "$ember" run cases/paper/case1.yaml -o "$work/case1_case_fill" \

@@ -16,13 +16,33 @@ DefineConstant[
   // Cell size far from the tube and on it: the far size is 4-12 particle diameters (d = 0.5 to
   // 1.5 mm), the usual range for the void fraction of Eq. 20 to be smooth.
   cell_size = {0.006, Name "Parameters/cell_size"},
-  tube_cell_size = {0.0015, Name "Parameters/tube_cell_size"}
+  tube_cell_size = {0.0015, Name "Parameters/tube_cell_size"},
+  // A layer of quadrangles on the tube (off at 0): tube_cell_size thick at the wall, each layer
+  // tube_layer_ratio times the one below, up to tube_layer_thickness; its cells are
+  // tube_face_size long along the tube (rounded to a multiple of 24 faces, so that every
+  // 15-degree bin of the tube statistics holds whole faces). The gas's thermal layer needs thin
+  // cells across the wall more than along it: the paper cases' 0.25 mm by 0.5 mm quadrangles give
+  // the gas-tube h of 0.25 mm triangles to a few per cent in 63% of the cells (docs/results.md,
+  // "A lighter mesh").
+  tube_layer_thickness = {0, Name "Parameters/tube_layer_thickness"},
+  tube_layer_ratio = {1.2, Name "Parameters/tube_layer_ratio"},
+  tube_face_size = {0.001, Name "Parameters/tube_face_size"},
+  // Above freeboard_y the cells grow (at size_growth) to freeboard_cell_size: the gas above the
+  // bed carries hardly any particles. Equal to cell_size (the default), the mesh is uniform.
+  freeboard_y = {0.3, Name "Parameters/freeboard_y"},
+  freeboard_cell_size = {0.006, Name "Parameters/freeboard_cell_size"}
 ];
 // Size grows linearly away from the tube by this much per unit distance: 0.25 keeps neighbouring
 // cells within ~25% of each other (FV practice: below 1.2-1.3) and the mesh near 7,800 cells.
 size_growth = 0.25;
 
 r = tube_diameter / 2;
+If (tube_layer_thickness < 0 || tube_layer_ratio < 1 || tube_face_size <= 0 || freeboard_cell_size <= 0)
+  Error("bed_with_tube.geo: tube_layer_thickness %g must be >= 0, tube_layer_ratio %g >= 1, tube_face_size %g and freeboard_cell_size %g > 0",
+        tube_layer_thickness, tube_layer_ratio, tube_face_size, freeboard_cell_size);
+EndIf
+// The size of the mesh on the tube: along the wall.
+surface_size = tube_layer_thickness > 0 ? tube_face_size : tube_cell_size;
 If (tube_x - r <= 0 || tube_x + r >= bed_width || tube_y - r <= 0 || tube_y + r >= bed_height)
   Error("bed_with_tube.geo: the tube (x = %g, y = %g, diameter %g) must lie inside the bed (%g x %g)",
         tube_x, tube_y, tube_diameter, bed_width, bed_height);
@@ -59,17 +79,37 @@ Physical Curve("walls") = {2, 4};
 Physical Curve("tube") = {5, 6, 7, 8};
 Physical Surface("gas") = {1};
 
-// Size field: tube_cell_size on the tube, growing linearly to cell_size.
+// Size field: surface_size on the tube (beyond its layer of quadrangles, if any), growing
+// linearly to cell_size, and to freeboard_cell_size above freeboard_y.
+far_size = Max(cell_size, freeboard_cell_size);
 Field[1] = Distance;
 Field[1].CurvesList = {5, 6, 7, 8};
 Field[1].NNodesByEdge = 200;
 Field[2] = Threshold;
 Field[2].InField = 1;
-Field[2].SizeMin = tube_cell_size;
-Field[2].SizeMax = cell_size;
-Field[2].DistMin = 0;
-Field[2].DistMax = (cell_size - tube_cell_size) / size_growth;
-Background Field = 2;
+Field[2].SizeMin = surface_size;
+Field[2].SizeMax = far_size;
+Field[2].DistMin = tube_layer_thickness;
+Field[2].DistMax = tube_layer_thickness + (far_size - surface_size) / size_growth;
+Field[3] = MathEval;
+Field[3].F = Sprintf("Min(%g, %g + %g * Max(0, y - %g))", freeboard_cell_size, cell_size,
+                     size_growth, freeboard_y);
+Field[4] = Min;
+Field[4].FieldsList = {2, 3};
+Background Field = 4;
+
+If (tube_layer_thickness > 0)
+  // Whole faces per bin: 24 bins, each quarter circle a quarter of the faces.
+  tube_faces = 24 * Max(1, Round(Pi * tube_diameter / (24 * tube_face_size)));
+  Transfinite Curve {5, 6, 7, 8} = tube_faces / 4 + 1;
+  Field[5] = BoundaryLayer;
+  Field[5].CurvesList = {5, 6, 7, 8};
+  Field[5].Size = tube_cell_size;
+  Field[5].Ratio = tube_layer_ratio;
+  Field[5].Thickness = tube_layer_thickness;
+  Field[5].Quads = 1;
+  BoundaryLayer Field = 5;
+EndIf
 
 Mesh.MeshSizeExtendFromBoundary = 0;
 Mesh.MeshSizeFromPoints = 0;

@@ -2,6 +2,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <filesystem>
@@ -139,6 +140,55 @@ TEST(GmshReader, PaperBed) {
   expect_bed(mesh, paper_bed);
   // Tube cell size 1.5 mm: pi * 40 mm / 1.5 mm = 84 faces on the tube.
   EXPECT_NEAR(mesh.patch("tube").size, 84, 3);
+}
+
+TEST(GmshReader, PaperBedWithTubeLayerAndCoarseFreeboard) {
+  // The five paper cases' mesh (cases/paper/case1.yaml): a 2 mm layer of quadrangles on the tube,
+  // 0.25 mm thick at the wall and 0.5 mm along it, and cells growing to 12 mm above 0.3 m.
+  const Mesh mesh = load_mesh(paper_bed.file, {{"tube_cell_size", 0.00025},
+                                               {"tube_layer_thickness", 0.002},
+                                               {"tube_face_size", 0.0005},
+                                               {"freeboard_cell_size", 0.012}});
+  std::cout << "[ mesh     ] paper bed, tube layer: " << mesh.n_cells() << " cells\n";
+  expect_bed(mesh, paper_bed);
+  // pi * 40 mm / 0.5 mm = 251 faces, rounded to a multiple of 24 (the .geo): 240, 60 per quarter.
+  const Patch& tube = mesh.patch("tube");
+  ASSERT_EQ(tube.size, 240);
+  // Every tube face's cell is a quadrangle 0.25 mm thick: its centre lies 0.125 mm from the wall
+  // (to the curvature's second order) and its area is 0.25 mm times the face (the wall side 0.5
+  // mm, the outer side longer by r'/r; Gmsh's first layer is `Size` thick).
+  const Vec2 centre{{paper_bed.tube_x, paper_bed.tube_y}};
+  const double r = paper_bed.tube_diameter / 2;
+  for (int f = tube.start; f < tube.end(); ++f) {
+    const int c = mesh.owner[f];
+    ASSERT_EQ(mesh.nodes_of_cell(c).size(), 4u) << "face " << f;
+    const Vec3& x = mesh.cell_centres[c];
+    EXPECT_NEAR(norm(Vec2{{x[0], x[1]}} - centre) - r, 0.000125, 0.000005) << "face " << f;
+    EXPECT_NEAR(mesh.face_areas[f], std::numbers::pi * paper_bed.tube_diameter / 240, 1e-6);
+  }
+  // Whole faces in every 15-degree bin of the tube statistics: the faces' ends lie on multiples
+  // of 1.5 degrees, so every face centre lies 0.75 degrees or more from a bin edge, and each bin
+  // holds 10 faces.
+  std::vector<int> per_bin(24, 0);
+  for (int f = tube.start; f < tube.end(); ++f) {
+    const Vec3& x = mesh.face_centres[f];
+    double degrees = std::atan2(x[0] - centre[0], x[1] - centre[1]) * 180 / std::numbers::pi;
+    if (degrees < 0) degrees += 360;
+    EXPECT_GE(std::abs(std::remainder(degrees, 15.0)), 0.75 - 1e-6) << "face " << f;
+    ++per_bin[static_cast<std::size_t>(degrees / 15)];
+  }
+  EXPECT_EQ(per_bin, std::vector<int>(24, 10));
+  // Freeboard: the largest cells sit above 0.3 m and reach about half the area of a 12 mm
+  // equilateral triangle (0.433 h^2); below, none is more than 1.5 times that of a 6 mm one.
+  double largest_below = 0, largest_above = 0;
+  for (int c = 0; c < mesh.n_cells(); ++c) {
+    double& largest = mesh.cell_centres[c][1] < 0.3 ? largest_below : largest_above;
+    largest = std::max(largest, mesh.cell_volumes[c]);
+  }
+  EXPECT_LT(largest_below, 1.5 * 0.433 * 0.006 * 0.006);
+  EXPECT_GT(largest_above, 0.5 * 0.433 * 0.012 * 0.012);
+  // Half the cells of the 0.25 mm triangles (12,710) or fewer, less in the freeboard.
+  EXPECT_LT(mesh.n_cells(), 9000);
 }
 
 TEST(GmshReader, QuickBed) {
