@@ -112,7 +112,7 @@ void CoupledSolver::exchange_with_particles() {
   // With smoothing the particles see the gas temperature smoothed with the same kernel, the
   // one their heat is spread with (smooth_sources): then the heat balances exactly and no cell
   // is driven past its particles' temperatures.
-  CellSmoothing* smoothing = void_fraction_.smoothing();
+  const CellSmoothing* smoothing = void_fraction_.smoothing();
   const std::vector<double>* t_gas = &gas_temperature();
   if (smoothing && energy_) {
     // T~ = T_ref + (T - T_ref)~ with T_ref the mean gas temperature: a uniform gas stays
@@ -125,7 +125,7 @@ void CoupledSolver::exchange_with_particles() {
     for (std::size_t c = 0; c < nc; ++c) {
       smoothed_temperature_[c] = t[c] - smoothing_reference_temperature_;
     }
-    smoothing->smooth(smoothed_temperature_);
+    smoothing->smooth(smoothed_temperature_, smoothing_work_[0]);
     for (double& v : smoothed_temperature_) v += smoothing_reference_temperature_;
     t_gas = &smoothed_temperature_;
   }
@@ -140,13 +140,28 @@ void CoupledSolver::exchange_with_particles() {
     std::fill(sources_.heat.begin(), sources_.heat.end(), 0.0);
     std::fill(sources_.heat_conductance.begin(), sources_.heat_conductance.end(), 0.0);
   }
-  if (smoothing) smooth_sources(*smoothing);
+  // The particles' totals now, in a fixed order (deterministic): the DEM re-sorts them while
+  // the gas side is finished (finish_gas_sources).
+  balance_ = {};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    balance_.force_on_particles[0] += p.external_force[0][i];
+    balance_.force_on_particles[1] += p.external_force[1][i];
+    balance_.heat_to_particles += p.external_heat_rate[i];
+  }
+  // The gas step takes the void fraction of this exchange; step 1 of the next one overwrites
+  // void_fraction_ beside it.
+  flow_->void_fraction() = void_fraction_.void_fraction();
+}
+
+void CoupledSolver::finish_gas_sources() {
+  const auto nc = static_cast<std::size_t>(mesh_->n_cells());
+  if (const CellSmoothing* smoothing = void_fraction_.smoothing()) smooth_sources(*smoothing);
   // The heat reaches the gas explicitly, at T^n (so the first law holds to round-off): stable
   // while a cell's gas takes longer than a step to reach its particles' temperature,
   // K dt / (alpha rho_f c_f) < 1 with K = sum w h A / V.
   heat_exchange_number_ = 0;
   if (energy_) {
-    const std::vector<double>& alpha = void_fraction_.void_fraction();
+    const std::vector<double>& alpha = flow_->void_fraction();
     const double capacity = gas_.gas.density * gas_.gas.heat_capacity;
     std::size_t worst = 0;
     for (std::size_t c = 0; c < nc; ++c) {
@@ -165,13 +180,7 @@ void CoupledSolver::exchange_with_particles() {
           heat_exchange_number_, worst));
     }
   }
-  // The totals, in a fixed order (deterministic).
-  balance_ = {};
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    balance_.force_on_particles[0] += p.external_force[0][i];
-    balance_.force_on_particles[1] += p.external_force[1][i];
-    balance_.heat_to_particles += p.external_heat_rate[i];
-  }
+  // The gas's totals, in a fixed order (deterministic).
   const double depth = settings_.void_fraction.depth;
   for (std::size_t c = 0; c < nc; ++c) {
     const double volume = mesh_->cell_volumes[c] * depth;
@@ -179,6 +188,7 @@ void CoupledSolver::exchange_with_particles() {
                                        sources_.momentum_implicit[c] * cell_velocity_[c]);
     balance_.heat_to_gas += volume * sources_.heat[c];
   }
+  load_gas_sources();
 }
 
 // The reactions spread with the solids fraction's kernel (Sun & Xiao 2015): the net force at
@@ -189,7 +199,7 @@ void CoupledSolver::exchange_with_particles() {
 // exchanges at its own temperature, Q = (h A T_p)~ - (h A)~ T. The smoothing's operator M is
 // symmetric, so sum_c V (h A)~ T^n = sum_c V (h A) T~^n: at T^n the gas gets exactly minus the
 // heat the particles get from the smoothed temperature T~ they see.
-void CoupledSolver::smooth_sources(CellSmoothing& smoothing) {
+void CoupledSolver::smooth_sources(const CellSmoothing& smoothing) {
   const auto nc = static_cast<std::size_t>(mesh_->n_cells());
   for (auto& s : net_force_) s.resize(nc);
   for (std::size_t c = 0; c < nc; ++c) {
@@ -210,14 +220,14 @@ void CoupledSolver::smooth_sources(CellSmoothing& smoothing) {
     }
     const std::array<std::span<double>, 4> fields{net_force_[0], net_force_[1], sources_.heat,
                                                   sources_.heat_conductance};
-    smoothing.smooth(fields);
+    smoothing.smooth(fields, smoothing_work_);
     const std::vector<double>& t = gas_temperature();
     for (std::size_t c = 0; c < nc; ++c) {
       sources_.heat[c] -= sources_.heat_conductance[c] * (t[c] - t_ref);
     }
   } else {
     const std::array<std::span<double>, 2> fields{net_force_[0], net_force_[1]};
-    smoothing.smooth(fields);
+    smoothing.smooth(fields, smoothing_work_);
   }
   for (std::size_t c = 0; c < nc; ++c) {
     for (int k = 0; k < 2; ++k) {
@@ -229,8 +239,7 @@ void CoupledSolver::smooth_sources(CellSmoothing& smoothing) {
 
 void CoupledSolver::load_gas_sources() {
   const auto nc = static_cast<std::size_t>(mesh_->n_cells());
-  const std::vector<double>& alpha = void_fraction_.void_fraction();
-  flow_->void_fraction() = alpha;
+  const std::vector<double>& alpha = flow_->void_fraction();
   auto& s_explicit = flow_->momentum_source();
   auto& s_implicit = flow_->momentum_source_coefficient();
   const double rho = gas_.gas.density;
@@ -290,7 +299,6 @@ void CoupledSolver::step() {
   seconds_.locate_and_void_fraction += clock.seconds();
   clock.restart();
   exchange_with_particles();
-  load_gas_sources();
   seconds_.exchange += clock.seconds();
   clock.restart();
   const int threads = omp_get_max_threads();
@@ -302,12 +310,16 @@ void CoupledSolver::step() {
     compute_void_fraction();
     seconds_.locate_and_void_fraction += part_clock.seconds();
     part_clock.restart();
+    finish_gas_sources();
+    seconds_.exchange += part_clock.seconds();
+    part_clock.restart();
     advance_gas();
     seconds_.gas += part_clock.seconds();
   } else {
     // Steps 3 and 4 side by side: the gas on one thread, the DEM on the others (a nested team
-    // when there are more than two). The gas step has taken its void fraction and sources
-    // already (load_gas_sources), so the two share nothing. When the DEM's sub-steps are done
+    // when there are more than two). The DEM has its loads from the gas (exchange_with_particles)
+    // and the gas its void fraction and the cell sources, which it smooths and loads before its
+    // step (finish_gas_sources): the two share nothing. When the DEM's sub-steps are done
     // first, step 1 of the next gas step (the particles' new positions) follows on the DEM's
     // threads; when the gas is done first, the DEM stops at the end of its sub-step and the
     // rest of the sub-steps and step 1 run after, on all the threads. The DEM sums in a fixed
@@ -317,7 +329,7 @@ void CoupledSolver::step() {
     std::atomic<bool> gas_done{false};
     int dem_steps_done = 0;
     bool void_fraction_done = false;
-    double dem_seconds = 0, void_fraction_seconds = 0, gas_seconds = 0;
+    double dem_seconds = 0, void_fraction_seconds = 0, sources_seconds = 0, gas_seconds = 0;
     const int levels = omp_get_max_active_levels();
     omp_set_max_active_levels(threads > 2 ? 2 : 1);
     // One part on a team of `team` threads, its exception kept.
@@ -350,8 +362,11 @@ void CoupledSolver::step() {
       run(
           1,
           [&] {
-            const Stopwatch gas_clock;
+            Stopwatch gas_clock;
             try {
+              finish_gas_sources();
+              sources_seconds = gas_clock.seconds();
+              gas_clock.restart();
               advance_gas();
             } catch (...) {
               gas_done.store(true, std::memory_order_release);
@@ -373,6 +388,7 @@ void CoupledSolver::step() {
     void_fraction_seconds += part_clock.seconds();
     seconds_.dem += dem_seconds;
     seconds_.locate_and_void_fraction += void_fraction_seconds;
+    seconds_.exchange += sources_seconds;
     seconds_.gas += gas_seconds;
   }
   seconds_.dem_and_gas += clock.seconds();

@@ -16,7 +16,10 @@
 // needs only the particles' new positions, so it follows step 3 on the DEM's threads, while the
 // gas (the longer part on the paper's meshes) still runs; the gas has taken its void fraction
 // beforehand. After step() the void fraction is therefore that of the particles at t^(n+1);
-// step() locates them again first if they were moved from outside.
+// step() locates them again first if they were moved from outside. When the gas is done first
+// the DEM's last sub-steps and step 1 run on all the threads. The gas's side of step 2 (its
+// sources smoothed and loaded) runs on the gas's thread at the start of step 4: the DEM needs
+// only the particles' loads.
 // The reaction of step 2 enters the gas semi-implicitly (explicit part plus beta u^(n+1)), so
 // stiff drag in a dense bed stays stable at the paper's step.
 // The gas velocity the particles see is the cell's superficial velocity reconstructed from the
@@ -92,7 +95,8 @@ struct ExchangeBalance {
 // Steps 3 and 4 run side by side on two or more threads (CoupledSolver::step), and step 1 of
 // the next gas step follows step 3 on the DEM's threads: then `dem`, `gas` and
 // `locate_and_void_fraction` are each part's own time (the DEM's and step 1's including what
-// runs on all the threads after the gas is done), `dem_and_gas` the wall time of the pair
+// runs on all the threads after the gas is done; `exchange` including the gas's side of it on
+// the gas's thread), `dem_and_gas` the wall time of the pair
 // (DEM and void fraction beside the gas), and `step` the wall time of the whole steps, less than
 // the sum of the parts; on one thread the parts add up.
 struct PhaseSeconds {
@@ -156,13 +160,17 @@ class CoupledSolver {
 
  private:
   void reconstruct_gas_velocity();
+  // Step 2 up to the particles' loads and the cells' raw sources (and the particles' totals).
   void exchange_with_particles();
-  void smooth_sources(CellSmoothing& smoothing);
+  // The gas's side of the exchange, beside the DEM: the cell sources smoothed, checked and
+  // loaded into the gas solvers, ahead of step 4.
+  void finish_gas_sources();
+  void smooth_sources(const CellSmoothing& smoothing);
   // Step 3 from sub-step `done` on; stops before a sub-step once *stop is set. Returns the
   // sub-steps done so far (dem_steps when complete).
   int advance_particles(int done, const std::atomic<bool>* stop);
   void advance_gas();  // step 4
-  // The void fraction and the exchange's sources into the gas solvers, ahead of step 4.
+  // The exchange's sources into the gas solvers (finish_gas_sources).
   void load_gas_sources();
   // Step 1, and the positions it is of (void_fraction_is_current()).
   void compute_void_fraction();
@@ -187,7 +195,10 @@ class CoupledSolver {
   std::array<std::vector<double>, 2> net_force_;       // S_explicit - beta u^n, smoothed
   std::vector<double> smoothed_temperature_;    // the gas temperature the particles see, smoothed
   double smoothing_reference_temperature_ = 0;  // T_ref of smoothed_temperature_
-  double heat_exchange_number_ = 0;             // of the last exchange
+  // The smoothing's vectors for the gas temperature and the four source fields (the solids
+  // fraction's are the void fraction's own: the two are smoothed at once).
+  std::array<CellSmoothing::Work, 4> smoothing_work_;
+  double heat_exchange_number_ = 0;                     // of the last exchange
   std::optional<cfd::LeastSquaresGradient> gradients_;  // for GasAtParticle::linear
   GasSlopes slopes_;
   std::vector<double> feature_heat_;

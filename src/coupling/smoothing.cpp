@@ -37,23 +37,21 @@ CellSmoothing::CellSmoothing(const mesh::Mesh& mesh, double sigma) : mesh_(mesh)
   }
 }
 
-void CellSmoothing::smooth(std::span<double> phi) {
-  if (work_.empty()) work_.resize(1);
-  smooth_one(phi, work_[0]);
-}
-
-void CellSmoothing::smooth(std::span<const std::span<double>> fields) {
+void CellSmoothing::smooth(std::span<const std::span<double>> fields, std::span<Work> work) const {
   // One field per thread: the solves only read the factors, and each field has its own work
   // vectors, so the result does not depend on the thread count.
+  if (work.size() < fields.size()) {
+    throw Error(
+        fmt::format("smoothing: {} work vectors for {} fields", work.size(), fields.size()));
+  }
   const auto n = static_cast<int>(fields.size());
-  if (work_.size() < fields.size()) work_.resize(fields.size());
 #pragma omp parallel for schedule(static, 1) num_threads(std::clamp(n, 1, omp_get_max_threads()))
   for (int k = 0; k < n; ++k) {
-    smooth_one(fields[static_cast<std::size_t>(k)], work_[static_cast<std::size_t>(k)]);
+    smooth(fields[static_cast<std::size_t>(k)], work[static_cast<std::size_t>(k)]);
   }
 }
 
-void CellSmoothing::smooth_one(std::span<double> phi, Work& w) const {
+void CellSmoothing::smooth(std::span<double> phi, Work& w) const {
   const int nc = mesh_.n_cells();
   w.rhs.resize(nc);
   for (int c = 0; c < nc; ++c) w.rhs[c] = mesh_.cell_volumes[c] * phi[c];

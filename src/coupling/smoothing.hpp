@@ -16,7 +16,8 @@
 // each smoothing is two triangular solves; the orthogonal part of the face diffusion only (the
 // non-orthogonal correction would make it iterative, and the kernel's exact shape is no target).
 //
-// Usage: CellSmoothing s(mesh, 0.002); s.smooth(per_volume_field);
+// Usage: CellSmoothing s(mesh, 0.002); CellSmoothing::Work w; s.smooth(per_volume_field, w);
+// The object is not changed by smoothing: threads may smooth at once, each with its own Work.
 // Limitations: the kernel is that of one implicit step (sharper peak and longer tails than a
 // Gaussian of the same width); walls reflect it (no flux), they do not absorb it.
 #pragma once
@@ -35,20 +36,20 @@ class CellSmoothing {
   // sigma: the kernel's standard deviation in each direction [m], > 0.
   CellSmoothing(const mesh::Mesh& mesh, double sigma);
 
+  // The vectors of one solve, held by the caller so that several may run at once.
+  struct Work {
+    cfd::Vector rhs, solution;
+  };
+
   // phi (a density: per unit volume) replaced by its smoothed field, in place.
-  void smooth(std::span<double> phi);
+  void smooth(std::span<double> phi, Work& work) const;
   // Several fields at once, side by side on the threads there are (the same result as one by
-  // one).
-  void smooth(std::span<const std::span<double>> fields);
+  // one); work[k] for fields[k], at least as many as fields.
+  void smooth(std::span<const std::span<double>> fields, std::span<Work> work) const;
 
  private:
   const mesh::Mesh& mesh_;
   Eigen::SimplicialLDLT<cfd::SparseMatrix> factors_;
-  struct Work {
-    cfd::Vector rhs, solution;
-  };
-  std::vector<Work> work_;  // one per field of a smooth() call
-  void smooth_one(std::span<double> phi, Work& w) const;
 };
 
 }  // namespace ember::coupling

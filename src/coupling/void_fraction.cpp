@@ -111,7 +111,7 @@ void VoidFraction::compute(const dem::ParticleStore2& p) {
     // The solids fraction is the density that diffuses; back to volumes after.
     const double depth = settings_.depth;
     for (int c = 0; c < mesh_.n_cells(); ++c) solids_volume_[c] /= mesh_.cell_volumes[c] * depth;
-    smoothing_->smooth(solids_volume_);
+    smoothing_->smooth(solids_volume_, smoothing_work_);
     for (int c = 0; c < mesh_.n_cells(); ++c) solids_volume_[c] *= mesh_.cell_volumes[c] * depth;
   }
   for (int c = 0; c < mesh_.n_cells(); ++c) {

@@ -63,7 +63,7 @@ class VoidFraction {
   // Particles whose centre lies outside the mesh in the last compute() (not counted).
   [[nodiscard]] std::size_t particles_outside() const { return outside_; }
   // The smoothing of the solids fraction, for the exchange's fields to share; null if none.
-  [[nodiscard]] CellSmoothing* smoothing() { return smoothing_.get(); }
+  [[nodiscard]] const CellSmoothing* smoothing() const { return smoothing_.get(); }
 
  private:
   // One thread's particles: their cells and weights in order, the count of each.
@@ -82,6 +82,7 @@ class VoidFraction {
   std::vector<Vec2> samples_;  // on the unit circle's disk
   std::vector<double> solids_volume_, void_fraction_;
   std::unique_ptr<CellSmoothing> smoothing_;  // a pointer: the factors do not move
+  CellSmoothing::Work smoothing_work_;
   CellShares shares_;
   std::size_t outside_ = 0;
   // Each particle's cell in the last compute(), by particle id (-1: none yet): where the search

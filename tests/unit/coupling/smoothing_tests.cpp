@@ -32,16 +32,17 @@ double integral(const mesh::Mesh& m, const std::vector<double>& phi) {
 TEST(CellSmoothing, KeepsTheIntegralAndUniformFields) {
   const auto mesh =
       mesh::load_mesh(std::filesystem::path(EMBER_SOURCE_DIR) / "cases/quick/bed_with_tube.geo");
-  CellSmoothing smoothing(mesh, 2e-3);
+  const CellSmoothing smoothing(mesh, 2e-3);
+  CellSmoothing::Work work;
   std::mt19937_64 rng(4);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<double> phi(static_cast<std::size_t>(mesh.n_cells()));
   for (double& v : phi) v = u(rng) < 0.1 ? u(rng) : 0.0;  // sparse, as particles in cells
   const double before = integral(mesh, phi);
-  smoothing.smooth(phi);
+  smoothing.smooth(phi, work);
   EXPECT_NEAR(integral(mesh, phi), before, 1e-13 * before);
   std::vector<double> uniform(phi.size(), 0.42);
-  smoothing.smooth(uniform);
+  smoothing.smooth(uniform, work);
   for (double v : uniform) ASSERT_NEAR(v, 0.42, 1e-13);
 }
 
@@ -52,7 +53,8 @@ TEST(CellSmoothing, KeepsTheIntegralAndUniformFields) {
 TEST(CellSmoothing, PointSourceSpreadsWithTheGivenWidth) {
   const double width = 0.1, sigma = 4e-3;
   const auto mesh = mesh::make_rectangle_mesh(160, 160, width, width);
-  CellSmoothing smoothing(mesh, sigma);
+  const CellSmoothing smoothing(mesh, sigma);
+  CellSmoothing::Work work;
   std::vector<double> phi(static_cast<std::size_t>(mesh.n_cells()), 0.0);
   int source = 0;  // the cell whose centre is nearest the middle
   for (int c = 0; c < mesh.n_cells(); ++c) {
@@ -62,7 +64,7 @@ TEST(CellSmoothing, PointSourceSpreadsWithTheGivenWidth) {
     if (d(c) < d(source)) source = c;
   }
   phi[source] = 1.0 / mesh.cell_volumes[source];
-  smoothing.smooth(phi);
+  smoothing.smooth(phi, work);
   const Vec3 x0 = mesh.cell_centres[source];
   double mass = 0, xx = 0, yy = 0, xy = 0;
   for (int c = 0; c < mesh.n_cells(); ++c) {
