@@ -3,14 +3,17 @@
 // on cells smaller than a particle.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
 #include <random>
+#include <span>
 #include <utility>
 #include <vector>
 
+#include "core/error.hpp"
 #include "coupling/smoothing.hpp"
 #include "coupling/void_fraction.hpp"
 #include "dem/insertion.hpp"
@@ -44,6 +47,47 @@ TEST(CellSmoothing, KeepsTheIntegralAndUniformFields) {
   std::vector<double> uniform(phi.size(), 0.42);
   smoothing.smooth(uniform, work);
   for (double v : uniform) ASSERT_NEAR(v, 0.42, 1e-13);
+}
+
+// Four fields at once, on the threads there are (each with its work vectors), give the bits of
+// four one at a time; and two callers with their own work vectors may smooth at once (the
+// coupled step smooths the solids fraction on the DEM's thread while the gas's thread smooths
+// the sources): the object holds no state of a solve.
+TEST(CellSmoothing, FieldsAtOnceAndConcurrentCallsMatchOneByOne) {
+  const auto mesh =
+      mesh::load_mesh(std::filesystem::path(EMBER_SOURCE_DIR) / "cases/quick/bed_with_tube.geo");
+  const CellSmoothing smoothing(mesh, 2e-3);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::array<std::vector<double>, 4> together, alone;
+  for (auto& field : together) {
+    field.resize(static_cast<std::size_t>(mesh.n_cells()));
+    for (double& v : field) v = u(rng);
+  }
+  alone = together;
+  CellSmoothing::Work work;
+  for (auto& field : alone) smoothing.smooth(field, work);
+  std::array<CellSmoothing::Work, 4> works;
+  const std::array<std::span<double>, 4> spans{together[0], together[1], together[2], together[3]};
+  smoothing.smooth(spans, works);
+  for (std::size_t k = 0; k < 4; ++k) EXPECT_EQ(together[k], alone[k]) << "field " << k;
+  // Too few work vectors for the fields: an error, not a write past the end.
+  EXPECT_THROW(smoothing.smooth(spans, std::span(works).first(3)), Error);
+  // Two threads, each its own field and work, at the same time.
+  std::array<std::vector<double>, 2> concurrent{alone[0], alone[1]};
+  std::array<std::vector<double>, 2> expected{alone[0], alone[1]};
+  for (auto& field : expected) smoothing.smooth(field, work);
+  std::array<CellSmoothing::Work, 2> own;
+#pragma omp parallel for num_threads(2)
+  for (int k = 0; k < 2; ++k) {
+    for (int repeat = 0; repeat < 20; ++repeat) {
+      std::vector<double> copy = concurrent[static_cast<std::size_t>(k)];
+      smoothing.smooth(copy, own[static_cast<std::size_t>(k)]);
+      if (repeat == 19) concurrent[static_cast<std::size_t>(k)] = copy;
+    }
+  }
+  EXPECT_EQ(concurrent[0], expected[0]);
+  EXPECT_EQ(concurrent[1], expected[1]);
 }
 
 // The kernel's width: (1 - L^2 lap)^-1 has the Fourier symbol 1 / (1 + L^2 k^2), whose second
