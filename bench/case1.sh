@@ -82,7 +82,7 @@ sec = s["seconds"]
 pair = sec.get("dem_and_gas", sec["dem"] + sec["gas"])
 step = sec.get("step", sec["locate_and_void_fraction"] + sec["exchange"] + pair)
 output = sec["tube_statistics_and_gas_output"] + s["particle_output_and_checkpoint_seconds"]
-parts = {"exchange (drag, heat, smoothing)": sec["exchange"],
+parts = {"exchange (drag, heat; its gas side below)": sec["exchange"],
          "DEM + void fraction, and gas (wall time of the pair)": pair,
          "rest of the steps (the first void fraction)": step - sec["exchange"] - pair,
          "output (tube statistics, gas, particles, checkpoints)": output}
@@ -96,6 +96,9 @@ side = "side by side" if pair < 0.99 * (sec["dem"] + sec["gas"]) else "one after
 print(f"    {'DEM (contacts, integration), own time':53s} {sec['dem']:8.2f} s")
 print(f"    {'locating + void fraction, own time':53s} {sec['locate_and_void_fraction']:8.2f} s")
 print(f"    {'gas solver, own time':53s} {sec['gas']:8.2f} s  ({side})")
+if "gas_sources" in sec:
+    print(f"    {'the gas side of the exchange (smoothing), own time':53s} "
+          f"{sec['gas_sources']:8.2f} s  (before the gas, beside the DEM)")
 print(f"  gas steps of {s['gas_time_step']:g} s on {s['gas_cells']} cells: "
       f"{1e3 * sec['gas'] / (s['run_phase_time'] / s['gas_time_step']):.2f} ms each; DEM "
       f"{s['particle_steps_per_second']:.3g} particle-steps/s over the run")

@@ -311,7 +311,7 @@ void CoupledSolver::step() {
     seconds_.locate_and_void_fraction += part_clock.seconds();
     part_clock.restart();
     finish_gas_sources();
-    seconds_.exchange += part_clock.seconds();
+    seconds_.gas_sources += part_clock.seconds();
     part_clock.restart();
     advance_gas();
     seconds_.gas += part_clock.seconds();
@@ -388,7 +388,7 @@ void CoupledSolver::step() {
     void_fraction_seconds += part_clock.seconds();
     seconds_.dem += dem_seconds;
     seconds_.locate_and_void_fraction += void_fraction_seconds;
-    seconds_.exchange += sources_seconds;
+    seconds_.gas_sources += sources_seconds;
     seconds_.gas += gas_seconds;
   }
   seconds_.dem_and_gas += clock.seconds();

@@ -95,13 +95,14 @@ struct ExchangeBalance {
 // Steps 3 and 4 run side by side on two or more threads (CoupledSolver::step), and step 1 of
 // the next gas step follows step 3 on the DEM's threads: then `dem`, `gas` and
 // `locate_and_void_fraction` are each part's own time (the DEM's and step 1's including what
-// runs on all the threads after the gas is done; `exchange` including the gas's side of it on
-// the gas's thread), `dem_and_gas` the wall time of the pair
+// runs on all the threads after the gas is done; `gas_sources` the gas's side of the exchange,
+// on the gas's thread before its step), `dem_and_gas` the wall time of the pair
 // (DEM and void fraction beside the gas), and `step` the wall time of the whole steps, less than
 // the sum of the parts; on one thread the parts add up.
 struct PhaseSeconds {
   double locate_and_void_fraction = 0;
-  double exchange = 0;
+  double exchange = 0;     // step 2 up to the particles' loads, before the DEM and the gas
+  double gas_sources = 0;  // step 2's gas side (finish_gas_sources), beside the DEM
   double dem = 0;
   double gas = 0;
   double dem_and_gas = 0;
