@@ -21,9 +21,8 @@ DefineConstant[
   // tube_layer_ratio times the one below, up to tube_layer_thickness; its cells are
   // tube_face_size long along the tube (rounded to a multiple of 24 faces, so that every
   // 15-degree bin of the tube statistics holds whole faces). The gas's thermal layer needs thin
-  // cells across the wall more than along it: the paper cases' 0.25 mm by 0.5 mm quadrangles give
-  // the gas-tube h of 0.25 mm triangles to a few per cent in 63% of the cells (docs/results.md,
-  // "A lighter mesh").
+  // cells across the wall more than along it: the paper cases' quadrangles, 0.125 mm by 0.5 mm,
+  // take 8,782 cells where 0.25 mm triangles took 12,710 (docs/results.md, "A lighter mesh").
   tube_layer_thickness = {0, Name "Parameters/tube_layer_thickness"},
   tube_layer_ratio = {1.2, Name "Parameters/tube_layer_ratio"},
   tube_face_size = {0.001, Name "Parameters/tube_face_size"},

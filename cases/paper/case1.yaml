@@ -6,9 +6,12 @@
 name: case1
 mesh:
   file: bed_with_tube.geo        # 150 mm x 750 mm, tube of 40 mm
-  # tube centre 80 mm above the distributor (DESIGN.md); cells of 0.25 mm on the tube, where the
-  # gas-tube h converges with the mesh once the particle fields are smoothed (docs/results.md)
-  parameters: {tube_y: 0.08, tube_cell_size: 0.00025}
+  # tube centre 80 mm above the distributor (DESIGN.md); a 2 mm layer of quadrangles on the tube,
+  # 0.125 mm thick at the wall and 0.5 mm along it, and cells growing to 12 mm above y = 0.3 m:
+  # 8,782 cells (docs/results.md, "A lighter mesh": finer across the wall than the 0.25 mm
+  # triangles before it, which took 12,710)
+  parameters: {tube_y: 0.08, tube_cell_size: 0.000125, tube_layer_thickness: 0.002,
+               tube_face_size: 0.0005, freeboard_cell_size: 0.012}
 walls:
   - patch: inlet
   - patch: walls

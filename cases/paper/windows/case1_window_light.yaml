@@ -1,5 +1,6 @@
-# Case 1 over the 1.0-2.5 s window, as case1_window_smoothed.yaml, on the lighter mesh that the
-# five cases now use (docs/results.md, "A lighter mesh"): a 2 mm layer of quadrangles on the
+# Case 1 over the 1.0-2.5 s window, as case1_window_smoothed.yaml, on a lighter mesh
+# (docs/results.md, "A lighter mesh"; the five cases use its 0.125 mm variant,
+# case1_window_light_fine_wall.yaml): a 2 mm layer of quadrangles on the
 # tube, 0.25 mm thick at the wall and 0.5 mm along it (240 faces), and cells growing to 12 mm
 # above y = 0.3 m; 8,028 cells in place of 12,710 triangles. It fills its own bed (the tube's DEM
 # wall has 240 segments in place of 484).

@@ -144,8 +144,8 @@ TEST(GmshReader, PaperBed) {
 
 TEST(GmshReader, PaperBedWithTubeLayerAndCoarseFreeboard) {
   // The five paper cases' mesh (cases/paper/case1.yaml): a 2 mm layer of quadrangles on the tube,
-  // 0.25 mm thick at the wall and 0.5 mm along it, and cells growing to 12 mm above 0.3 m.
-  const Mesh mesh = load_mesh(paper_bed.file, {{"tube_cell_size", 0.00025},
+  // 0.125 mm thick at the wall and 0.5 mm along it, and cells growing to 12 mm above 0.3 m.
+  const Mesh mesh = load_mesh(paper_bed.file, {{"tube_cell_size", 0.000125},
                                                {"tube_layer_thickness", 0.002},
                                                {"tube_face_size", 0.0005},
                                                {"freeboard_cell_size", 0.012}});
@@ -154,16 +154,15 @@ TEST(GmshReader, PaperBedWithTubeLayerAndCoarseFreeboard) {
   // pi * 40 mm / 0.5 mm = 251 faces, rounded to a multiple of 24 (the .geo): 240, 60 per quarter.
   const Patch& tube = mesh.patch("tube");
   ASSERT_EQ(tube.size, 240);
-  // Every tube face's cell is a quadrangle 0.25 mm thick: its centre lies 0.125 mm from the wall
-  // (to the curvature's second order) and its area is 0.25 mm times the face (the wall side 0.5
-  // mm, the outer side longer by r'/r; Gmsh's first layer is `Size` thick).
+  // Every tube face's cell is a quadrangle 0.125 mm thick (Gmsh's first layer is `Size` thick):
+  // its centre lies 0.0625 mm from the wall, to the curvature's second order.
   const Vec2 centre{{paper_bed.tube_x, paper_bed.tube_y}};
   const double r = paper_bed.tube_diameter / 2;
   for (int f = tube.start; f < tube.end(); ++f) {
     const int c = mesh.owner[f];
     ASSERT_EQ(mesh.nodes_of_cell(c).size(), 4u) << "face " << f;
     const Vec3& x = mesh.cell_centres[c];
-    EXPECT_NEAR(norm(Vec2{{x[0], x[1]}} - centre) - r, 0.000125, 0.000005) << "face " << f;
+    EXPECT_NEAR(norm(Vec2{{x[0], x[1]}} - centre) - r, 0.0000625, 0.000003) << "face " << f;
     EXPECT_NEAR(mesh.face_areas[f], std::numbers::pi * paper_bed.tube_diameter / 240, 1e-6);
   }
   // Whole faces in every 15-degree bin of the tube statistics: the faces' ends lie on multiples
@@ -187,7 +186,7 @@ TEST(GmshReader, PaperBedWithTubeLayerAndCoarseFreeboard) {
   }
   EXPECT_LT(largest_below, 1.5 * 0.433 * 0.006 * 0.006);
   EXPECT_GT(largest_above, 0.5 * 0.433 * 0.012 * 0.012);
-  // Half the cells of the 0.25 mm triangles (12,710) or fewer, less in the freeboard.
+  // Fewer cells than the 0.25 mm triangles of the earlier cases (12,710): 8,782.
   EXPECT_LT(mesh.n_cells(), 9000);
 }
 
