@@ -96,30 +96,41 @@ double CellLocator::distance_to_edges(int cell, const Vec2& p) const {
   return nearest;
 }
 
-int CellLocator::locate_near(int near, const Vec2& p) const {
-  const auto c = static_cast<std::size_t>(near);
-  double farthest = 0;
-  int across = -1;
-  for (std::uint32_t k = edge_offsets_[c]; k < edge_offsets_[c + 1]; ++k) {
-    const double d = signed_distance(edges_[k], p);
-    if (d < farthest) {
-      farthest = d;
-      across = edges_[k].neighbour;
+int CellLocator::walk(int from, const Vec2& p) const {
+  // Each step crosses the face that p is farthest outside of: in a mesh of convex cells the walk
+  // heads for p, and a few steps cross the thin cells of a wall layer (0.125 mm against a
+  // particle's 0.5 mm radius). Capped, since a walk on a mesh of convex cells can circle.
+  constexpr int kMaxSteps = 16;
+  int cell = from;
+  for (int step = 0; step < kMaxSteps; ++step) {
+    const auto c = static_cast<std::size_t>(cell);
+    double farthest = 0;
+    int across = -1;
+    for (std::uint32_t k = edge_offsets_[c]; k < edge_offsets_[c + 1]; ++k) {
+      const double d = signed_distance(edges_[k], p);
+      if (d < farthest) {
+        farthest = d;
+        across = edges_[k].neighbour;
+      }
     }
+    if (farthest == 0) return cell;  // on the inner side of every face
+    if (across < 0) return -1;       // out through the boundary: the grid decides
+    cell = across;
   }
-  if (farthest == 0) return near;  // on the inner side of every face
-  if (across >= 0 && inside(across, p)) return across;
-  return locate(p);
+  return -1;
+}
+
+int CellLocator::locate_near(int near, const Vec2& p) const {
+  const int cell = walk(near, p);
+  return cell >= 0 ? cell : locate(p);
 }
 
 int CellLocator::locate_from(int hint, const Vec2& p) const {
+  // A cell that holds p strictly inside is locate()'s answer; p on a face goes to the grid,
+  // whose order decides between the two cells.
   if (hint >= 0 && hint < mesh_.n_cells()) {
-    if (strictly_inside(hint, p)) return hint;
-    const auto c = static_cast<std::size_t>(hint);
-    for (std::uint32_t k = edge_offsets_[c]; k < edge_offsets_[c + 1]; ++k) {
-      const int across = edges_[k].neighbour;
-      if (across >= 0 && strictly_inside(across, p)) return across;
-    }
+    const int cell = walk(hint, p);
+    if (cell >= 0 && strictly_inside(cell, p)) return cell;
   }
   return locate(p);
 }

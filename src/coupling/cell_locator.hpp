@@ -24,12 +24,12 @@ class CellLocator {
   [[nodiscard]] int locate(const Vec2& p) const;
 
   // The cell holding p when p is near cell `near` (a point of a particle whose centre is in
-  // it): `near` itself, else the neighbour across the face p is farthest outside of, else
-  // locate(p). The same answer as locate() but for points on a face (either of its cells).
+  // it): found by walking from `near` across the faces p is outside of, else by locate(p). The
+  // same answer as locate() but for points on a face (either of its cells).
   [[nodiscard]] int locate_near(int near, const Vec2& p) const;
 
-  // locate(p), looked for first in cell `hint` and its neighbours (a particle's cell of the last
-  // gas step: it moves less than a cell in one). A cell that holds p strictly inside is the only
+  // locate(p), looked for first by walking from cell `hint` (a particle's cell of the last gas
+  // step: it moves less than a cell or two in one). A cell that holds p strictly inside is the only
   // one that holds it, so the answer is always locate()'s; only a miss, or a point on a face,
   // goes to the grid. A hint of -1 (none) goes to the grid at once.
   [[nodiscard]] int locate_from(int hint, const Vec2& p) const;
@@ -45,6 +45,9 @@ class CellLocator {
 
  private:
   [[nodiscard]] bool inside(int cell, const Vec2& p) const;
+  // The cell reached from `from` by stepping across the face p is farthest outside of, until p
+  // is on the inner side of every face; -1 when the walk leaves the mesh or takes too long.
+  [[nodiscard]] int walk(int from, const Vec2& p) const;
   [[nodiscard]] bool strictly_inside(int cell, const Vec2& p) const;
 
   // A face of a cell as the line n . x = offset, n the unit normal into the cell, and the cell

@@ -508,12 +508,12 @@ void DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step) 
 #pragma omp parallel for schedule(dynamic, 1) if (n >= kThreadedMin) reduction(+ : pp_contacts)
     for (std::ptrdiff_t hb = 0; hb < half; ++hb) {
       const std::size_t band = 2 * static_cast<std::size_t>(hb) + parity;
-      // The damping of the last pair, kept while the pairs have the same masses and inertias
-      // (in a bed of one bead size, all of them): two square roots and two divisions a contact
-      // saved, the result the same to the bit.
-      std::array<double, 4> damped_pair{-1.0, -1.0, -1.0, -1.0};
+      // The constants of the last pair (m*, I_r and the damping), kept while the pairs have the
+      // same masses and inertias (in a bed of one bead size, all of them): two square roots and
+      // three divisions a contact saved, the result the same to the bit.
+      std::array<double, 4> cached_pair{-1.0, -1.0, -1.0, -1.0};
+      ContactInput cached{};
       ContactDamping eta{};
-      double effective_mass = 0, rolling_inertia = 0;
       for (std::uint32_t i = band_start_[band]; i < band_start_[band + 1]; ++i) {
         const PackedParticle& a = pk[i];
         Load acc = load[i];
@@ -543,19 +543,18 @@ void DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step) 
           in.relative_velocity = (Vec2{{a.vx, a.vy}} + cross(a.omega, li * nrm)) -
                                  (Vec2{{b.vx, b.vy}} + cross(b.omega, -lj * nrm));
           in.relative_omega = a.omega - b.omega;
-          const double ii = p_.inertia[i] + a.mass * a.radius * a.radius;
-          const double ij = p_.inertia[j] + b.mass * b.radius * b.radius;
+          // The bodies' inertias about the contact point, needed only for rolling resistance.
+          const double ii = rolling ? p_.inertia[i] + a.mass * a.radius * a.radius : 0.0;
+          const double ij = rolling ? p_.inertia[j] + b.mass * b.radius * b.radius : 0.0;
           const std::array<double, 4> pair{a.mass, b.mass, ii, ij};
-          if (pair != damped_pair) {
-            effective_mass = a.mass * b.mass / (a.mass + b.mass);
-            rolling_inertia = rolling ? ii * ij / (ii + ij) : 0.0;  // Ai et al. 2011, Eq. 18
-            in.effective_mass = effective_mass;
-            in.rolling_inertia = rolling_inertia;
-            eta = law.damping(in);
-            damped_pair = pair;
+          if (pair != cached_pair) {
+            cached.effective_mass = a.mass * b.mass / (a.mass + b.mass);
+            cached.rolling_inertia = rolling ? ii * ij / (ii + ij) : 0.0;  // Ai et al. 2011, Eq. 18
+            eta = law.damping(cached);
+            cached_pair = pair;
           }
-          in.effective_mass = effective_mass;
-          in.rolling_inertia = rolling_inertia;
+          in.effective_mass = cached.effective_mass;
+          in.rolling_inertia = cached.rolling_inertia;
           in.time_step = dt;
           ContactHistory h{{{nbr_tx_[k], nbr_ty_[k]}}, nbr_roll_[k]};
           const ContactOutput out = law(in, eta, h);

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <numbers>
 #include <random>
 
 #include "coupling/cell_locator.hpp"
@@ -118,6 +119,49 @@ TEST(CellLocator, SearchFromAHintGivesTheGridsCell) {
       ASSERT_EQ(locator.locate_from(hint, on), locator.locate(on)) << f;
     }
   }
+}
+
+// On the five cases' mesh the tube carries a layer of quadrangles 0.125 mm thick at the wall, so
+// a bead's sample points (up to its 0.5 mm radius from its centre) and its move over a gas step
+// lie several cells away: the walk of locate_near and locate_from must still give locate()'s
+// cell (reference: locate(), checked against brute force above).
+TEST(CellLocator, WalkThroughTheTubesWallLayerGivesTheGridsCell) {
+  const auto mesh =
+      mesh::load_mesh(std::filesystem::path(EMBER_SOURCE_DIR) / "cases/paper/bed_with_tube.geo",
+                      {{"tube_y", 0.08},
+                       {"tube_cell_size", 0.000125},
+                       {"tube_layer_thickness", 0.002},
+                       {"tube_face_size", 0.0005},
+                       {"freeboard_cell_size", 0.012}});
+  const CellLocator locator(mesh, 1.25e-3);
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> angle(0.0, 2.0 * std::numbers::pi), gap(0.0, 1.5e-3);
+  std::uniform_real_distribution<double> offset(-5e-4, 5e-4);
+  int tested = 0, crossed = 0;
+  for (int k = 0; k < 4000; ++k) {
+    // A centre within 1.5 mm of the tube (radius 20 mm, centre (0.075, 0.08)).
+    const double a = angle(rng), rho = 0.0205 + gap(rng);
+    const Vec2 centre{{0.075 + rho * std::cos(a), 0.08 + rho * std::sin(a)}};
+    const int home = locator.locate(centre);
+    ASSERT_GE(home, 0);
+    const Vec2 p{{centre[0] + offset(rng), centre[1] + offset(rng)}};
+    const int expected = locator.locate(p);
+    if (expected < 0) continue;  // inside the tube
+    ASSERT_EQ(locator.locate_near(home, p), expected) << p[0] << " " << p[1];
+    ASSERT_EQ(locator.locate_from(home, p), expected) << p[0] << " " << p[1];
+    ++tested;
+    // More than one cell away: not home, and not across one of home's faces.
+    const auto faces = mesh.faces_of_cell(home);
+    bool neighbour = expected == home;
+    for (int f : faces) {
+      neighbour =
+          neighbour || mesh.owner[static_cast<std::size_t>(f)] == expected ||
+          (f < mesh.n_internal_faces() && mesh.neighbour[static_cast<std::size_t>(f)] == expected);
+    }
+    crossed += !neighbour;
+  }
+  EXPECT_GT(tested, 3000);
+  EXPECT_GT(crossed, 1000);  // most points lie two or more cells away from the centre's
 }
 
 }  // namespace
