@@ -43,6 +43,7 @@ CoupledSolver::CoupledSolver(const mesh::Mesh& mesh, dem::DemSolver& dem, const 
   uniform_temperature_.assign(static_cast<std::size_t>(mesh.n_cells()), gas.initial_temperature);
   for (auto& u : flow_->velocity()) u = Vec3{{gas.initial_velocity[0], gas.initial_velocity[1], 0}};
   compute_void_fraction();
+  smooth_gas_temperature();
   flow_->void_fraction() = void_fraction_.void_fraction();
   flow_->initialise_flux();
   // The first momentum equation takes mu_eff = mu; the turbulence model sets it after it.
@@ -109,26 +110,9 @@ void CoupledSolver::exchange_with_particles() {
   const auto& u = flow_->velocity();
   cell_velocity_.resize(nc);
   for (std::size_t c = 0; c < nc; ++c) cell_velocity_[c] = {{u[c][0], u[c][1]}};
-  // With smoothing the particles see the gas temperature smoothed with the same kernel, the
-  // one their heat is spread with (smooth_sources): then the heat balances exactly and no cell
-  // is driven past its particles' temperatures.
-  const CellSmoothing* smoothing = void_fraction_.smoothing();
-  const std::vector<double>* t_gas = &gas_temperature();
-  if (smoothing && energy_) {
-    // T~ = T_ref + (T - T_ref)~ with T_ref the mean gas temperature: a uniform gas stays
-    // exactly uniform, and the differences keep their digits (smooth_sources).
-    const std::vector<double>& t = gas_temperature();
-    smoothing_reference_temperature_ = 0;
-    for (std::size_t c = 0; c < nc; ++c) smoothing_reference_temperature_ += t[c];
-    smoothing_reference_temperature_ /= static_cast<double>(nc);
-    smoothed_temperature_.resize(nc);
-    for (std::size_t c = 0; c < nc; ++c) {
-      smoothed_temperature_[c] = t[c] - smoothing_reference_temperature_;
-    }
-    smoothing->smooth(smoothed_temperature_, smoothing_work_[0]);
-    for (double& v : smoothed_temperature_) v += smoothing_reference_temperature_;
-    t_gas = &smoothed_temperature_;
-  }
+  // With smoothing the particles see the gas temperature smoothed (smooth_gas_temperature).
+  const std::vector<double>* t_gas =
+      void_fraction_.smoothing() && energy_ ? &smoothed_temperature_ : &gas_temperature();
   if (gradients_) {
     slopes_.fit(*mesh_, *gradients_, gas_velocity_, void_fraction_.void_fraction(), *t_gas);
   }
@@ -151,6 +135,28 @@ void CoupledSolver::exchange_with_particles() {
   // The gas step takes the void fraction of this exchange; step 1 of the next one overwrites
   // void_fraction_ beside it.
   flow_->void_fraction() = void_fraction_.void_fraction();
+}
+
+// With smoothing the particles see the gas temperature smoothed with the same kernel, the one
+// their heat is spread with (smooth_sources): then the heat balances exactly and no cell is
+// driven past its particles' temperatures. Done whenever the gas temperature changes (the end
+// of a gas step, on the gas's thread), so that the exchange between the steps need not.
+void CoupledSolver::smooth_gas_temperature() {
+  const CellSmoothing* smoothing = void_fraction_.smoothing();
+  if (!smoothing || !energy_) return;
+  // T~ = T_ref + (T - T_ref)~ with T_ref the mean gas temperature: a uniform gas stays exactly
+  // uniform, and the differences keep their digits (smooth_sources).
+  const auto nc = static_cast<std::size_t>(mesh_->n_cells());
+  const std::vector<double>& t = gas_temperature();
+  smoothing_reference_temperature_ = 0;
+  for (std::size_t c = 0; c < nc; ++c) smoothing_reference_temperature_ += t[c];
+  smoothing_reference_temperature_ /= static_cast<double>(nc);
+  smoothed_temperature_.resize(nc);
+  for (std::size_t c = 0; c < nc; ++c) {
+    smoothed_temperature_[c] = t[c] - smoothing_reference_temperature_;
+  }
+  smoothing->smooth(smoothed_temperature_, smoothing_work_[0]);
+  for (double& v : smoothed_temperature_) v += smoothing_reference_temperature_;
 }
 
 void CoupledSolver::finish_gas_sources() {
@@ -263,6 +269,7 @@ void CoupledSolver::advance_gas() {
     energy_->begin_time_step();
     energy_->iterate(*flow_, turbulence_.get(), dt_);
   }
+  smooth_gas_temperature();
 }
 
 int CoupledSolver::advance_particles(int done, const std::atomic<bool>* stop) {
@@ -321,12 +328,14 @@ void CoupledSolver::step() {
     // and the gas its void fraction and the cell sources, which it smooths and loads before its
     // step (finish_gas_sources): the two share nothing. When the DEM's sub-steps are done
     // first, step 1 of the next gas step (the particles' new positions) follows on the DEM's
-    // threads; when the gas is done first, the DEM stops at the end of its sub-step and the
-    // rest of the sub-steps and step 1 run after, on all the threads. The DEM sums in a fixed
-    // order whatever the team, so where the hand-over falls does not change a bit.
+    // threads, and the gas's thread takes blocks of it when its step is done; when the gas is
+    // done first, the DEM stops at the end of its sub-step and the rest of the sub-steps and
+    // step 1 run after, on all the threads. The DEM sums in a fixed order whatever the team, and
+    // step 1 joins its blocks in order whoever did them, so where the hand-over falls does not
+    // change a bit.
     // An exception may not leave a parallel region: it is carried out and rethrown.
     std::exception_ptr dem_failure, gas_failure;
-    std::atomic<bool> gas_done{false};
+    std::atomic<bool> gas_done{false}, void_fraction_open{false};
     int dem_steps_done = 0;
     bool void_fraction_done = false;
     double dem_seconds = 0, void_fraction_seconds = 0, sources_seconds = 0, gas_seconds = 0;
@@ -352,7 +361,14 @@ void CoupledSolver::step() {
             dem_seconds = part_clock.seconds();
             if (dem_steps_done == settings_.dem_steps && !gas_done.load()) {
               part_clock.restart();
-              compute_void_fraction();
+              const dem::ParticleStore2& p = dem_->particles();
+              void_fraction_.begin(p);
+              void_fraction_open.store(true, std::memory_order_release);
+#pragma omp parallel
+              void_fraction_.share_work();
+              void_fraction_.finish();
+              located_x_ = p.x[0];
+              located_y_ = p.x[1];
               void_fraction_seconds = part_clock.seconds();
               void_fraction_done = true;
             }
@@ -374,6 +390,8 @@ void CoupledSolver::step() {
             }
             gas_seconds = gas_clock.seconds();
             gas_done.store(true, std::memory_order_release);
+            // The DEM's sub-steps were done first and step 1 is under way: take blocks of it.
+            if (void_fraction_open.load(std::memory_order_acquire)) void_fraction_.share_work();
           },
           gas_failure);
     }
@@ -450,6 +468,7 @@ void CoupledSolver::restore_gas_state(const GasState& s) {
     flow_->effective_viscosity() = s.mu_eff;
   }
   if (energy_) energy_->temperature() = s.temperature;
+  smooth_gas_temperature();
 }
 
 }  // namespace ember::coupling

@@ -163,6 +163,9 @@ class CoupledSolver {
   void reconstruct_gas_velocity();
   // Step 2 up to the particles' loads and the cells' raw sources (and the particles' totals).
   void exchange_with_particles();
+  // The gas temperature the particles see, smoothed (when the void fraction is), after every
+  // change of the gas temperature.
+  void smooth_gas_temperature();
   // The gas's side of the exchange, beside the DEM: the cell sources smoothed, checked and
   // loaded into the gas solvers, ahead of step 4.
   void finish_gas_sources();

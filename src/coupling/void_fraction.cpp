@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <thread>
 
 #include "core/error.hpp"
 
@@ -62,12 +63,22 @@ void VoidFraction::shares_of(const dem::ParticleStore2& p, std::size_t i, Chunk&
   out.counts.push_back(static_cast<std::uint32_t>(out.cells.size() - first));
 }
 
+namespace {
+// Particles per block of the share work: blocks are what a late thread can take over, and a
+// block's particles keep their order, so the result does not depend on who does which.
+constexpr std::size_t kBlock = 1024;
+}  // namespace
+
 void VoidFraction::compute(const dem::ParticleStore2& p) {
-  // The particles in one contiguous range per thread, each into its own buffers, joined in
-  // particle order: the shares, and the sums below, are the same on any number of threads.
+  begin(p);
+  const int threads = p.size() >= 2 * kBlock ? omp_get_max_threads() : 1;
+#pragma omp parallel num_threads(threads)
+  share_work();
+  finish();
+}
+
+void VoidFraction::begin(const dem::ParticleStore2& p) {
   const std::size_t n = p.size();
-  const int threads = n >= 2048 ? omp_get_max_threads() : 1;
-  chunks_.resize(static_cast<std::size_t>(std::max(threads, 1)));
   std::int64_t max_id = -1;
   for (std::size_t i = 0; i < n; ++i) {
     if (p.id[i] < 0) throw Error("void fraction: a particle with a negative id");
@@ -76,17 +87,43 @@ void VoidFraction::compute(const dem::ParticleStore2& p) {
   // Ids are numbered from 0 by the fill and the insertion; far sparser ones go without hints.
   const bool hints = max_id < static_cast<std::int64_t>(64 * (n + 1024));
   cell_by_id_.resize(hints ? static_cast<std::size_t>(max_id + 1) : 0, -1);
-  const std::size_t per_chunk = (n + chunks_.size() - 1) / chunks_.size();
-#pragma omp parallel for schedule(static, 1) num_threads(threads)
-  for (std::size_t t = 0; t < chunks_.size(); ++t) {
-    Chunk& chunk = chunks_[t];
-    chunk.cells.clear();
-    chunk.weights.clear();
-    chunk.counts.clear();
-    chunk.outside = 0;
-    const std::size_t end = std::min(n, (t + 1) * per_chunk);
-    for (std::size_t i = t * per_chunk; i < end; ++i) shares_of(p, i, chunk);
+  chunks_.resize((n + kBlock - 1) / kBlock);
+  particles_ = &p;
+  queue_->failure = nullptr;
+  queue_->done.store(0, std::memory_order_relaxed);
+  queue_->next.store(0, std::memory_order_release);
+}
+
+void VoidFraction::share_work() {
+  const dem::ParticleStore2& p = *particles_;
+  const std::size_t n = p.size();
+  for (;;) {
+    const std::size_t b = queue_->next.fetch_add(1, std::memory_order_acq_rel);
+    if (b >= chunks_.size()) return;
+    try {
+      Chunk& chunk = chunks_[b];
+      chunk.cells.clear();
+      chunk.weights.clear();
+      chunk.counts.clear();
+      chunk.outside = 0;
+      const std::size_t end = std::min(n, (b + 1) * kBlock);
+      for (std::size_t i = b * kBlock; i < end; ++i) shares_of(p, i, chunk);
+    } catch (...) {
+      // Kept for finish(): an exception may not leave a thread, and the block still counts
+      // as done, so that finish() does not wait for it.
+      const std::lock_guard<std::mutex> lock(queue_->failure_mutex);
+      if (!queue_->failure) queue_->failure = std::current_exception();
+    }
+    queue_->done.fetch_add(1, std::memory_order_acq_rel);
   }
+}
+
+void VoidFraction::finish() {
+  const dem::ParticleStore2& p = *particles_;
+  const std::size_t n = p.size();
+  // The blocks other threads still hold: a block is some 0.2 ms of work.
+  while (queue_->done.load(std::memory_order_acquire) < chunks_.size()) std::this_thread::yield();
+  if (queue_->failure) std::rethrow_exception(queue_->failure);
   outside_ = 0;
   shares_.offsets.assign(1, 0);
   shares_.cells.clear();

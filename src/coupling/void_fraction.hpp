@@ -7,7 +7,10 @@
 // sum over cells of solids volume equals the particles' total volume to round-off.
 //
 // Usage: VoidFraction vf(mesh, locator, {d_p, 0.3, 16}); vf.compute(particles);
-// Threaded over particles (the same result on any number of threads).
+// Threaded over blocks of particles (the same result on any number of threads). compute() is
+// begin(), share_work() on a team, finish(); a caller may run the three itself so that a thread
+// that comes free joins the work late (CoupledSolver::step: the gas's thread, when its step is
+// done first).
 // With settings.smoothing_width > 0 the solids fraction is then smoothed by diffusion over that
 // width (coupling/smoothing.hpp), still conserving the solids volume to round-off; the shares
 // (where each particle's reaction goes before its own smoothing) stay the overlap shares.
@@ -15,8 +18,11 @@
 // cell shares to a few percent of a particle for cells larger than a particle).
 #pragma once
 
+#include <atomic>
 #include <cstdint>
+#include <exception>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "coupling/cell_locator.hpp"
@@ -52,6 +58,14 @@ class VoidFraction {
 
   void compute(const dem::ParticleStore2& particles);
 
+  // compute() in parts. begin() on one thread; then share_work() on any number of threads at
+  // once, each taking blocks of particles until none is left; then finish() on one of them
+  // (it waits for the blocks still in other threads' hands, then sums, smooths and bounds).
+  // The particles may not change from begin() to finish().
+  void begin(const dem::ParticleStore2& particles);
+  void share_work();
+  void finish();
+
   // Solids volume in each cell [m^3] (sums to the particles' volume), smoothed if the settings
   // ask for it.
   [[nodiscard]] const std::vector<double>& solids_volume() const { return solids_volume_; }
@@ -66,7 +80,7 @@ class VoidFraction {
   [[nodiscard]] const CellSmoothing* smoothing() const { return smoothing_.get(); }
 
  private:
-  // One thread's particles: their cells and weights in order, the count of each.
+  // One block's particles: their cells and weights in order, the count of each.
   struct Chunk {
     std::vector<int> cells;
     std::vector<double> weights;
@@ -77,7 +91,17 @@ class VoidFraction {
 
   const mesh::Mesh& mesh_;
   const CellLocator& locator_;
-  std::vector<Chunk> chunks_;
+  std::vector<Chunk> chunks_;  // one per block of kBlock particles
+  // The work of the compute() under way: the next block to take, the blocks done, and the
+  // first exception of a share_work() (rethrown by finish()). Held by pointer, so that a
+  // VoidFraction moves.
+  struct BlockQueue {
+    std::atomic<std::size_t> next{0}, done{0};
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
+  };
+  const dem::ParticleStore2* particles_ = nullptr;
+  std::unique_ptr<BlockQueue> queue_ = std::make_unique<BlockQueue>();
   VoidFractionSettings settings_;
   std::vector<Vec2> samples_;  // on the unit circle's disk
   std::vector<double> solids_volume_, void_fraction_;

@@ -2,10 +2,12 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
 #include <random>
+#include <thread>
 #include <utility>
 
 #include "coupling/void_fraction.hpp"
@@ -78,6 +80,34 @@ TEST(VoidFraction, SameBitsOnAnyThreadCount) {
     EXPECT_EQ(runs[k].void_fraction(), runs[0].void_fraction());
   }
   EXPECT_GT(runs[0].shares().cells.size(), p.size());  // some particles straddle cells
+}
+
+// compute() in its parts, as the coupled step runs it: one thread begins and works, a second
+// joins after a delay (at once, part-way, or when all is taken); finish() waits for the
+// second's last block. The shares and void fractions are compute()'s, bit for bit, wherever
+// the join falls.
+TEST(VoidFraction, ThreadJoiningLateGivesTheSameBits) {
+  const auto mesh =
+      mesh::load_mesh(std::filesystem::path(EMBER_SOURCE_DIR) / "cases/quick/bed_with_tube.geo");
+  const CellLocator locator(mesh, 1.25e-3);
+  const auto p = particles_at(random_centres(locator, 9000, 31, 0.2), 0.5e-3);
+  VoidFraction reference(mesh, locator, {1e-3, 0.3, 16, 2e-3});
+  reference.compute(p);
+  for (int delay_us : {0, 200, 1000, 20000}) {
+    VoidFraction vf(mesh, locator, {1e-3, 0.3, 16, 2e-3});
+    vf.begin(p);
+    std::thread late([&] {
+      std::this_thread::sleep_for(std::chrono::microseconds(delay_us));
+      vf.share_work();
+    });
+    vf.share_work();
+    vf.finish();
+    late.join();
+    EXPECT_EQ(vf.shares().offsets, reference.shares().offsets) << delay_us;
+    EXPECT_EQ(vf.shares().cells, reference.shares().cells) << delay_us;
+    EXPECT_EQ(vf.shares().weights, reference.shares().weights) << delay_us;
+    EXPECT_EQ(vf.void_fraction(), reference.void_fraction()) << delay_us;
+  }
 }
 
 // A square lattice of spheres of diameter d at spacing s, four periods per 5 mm cell and
