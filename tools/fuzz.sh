@@ -8,7 +8,7 @@
 # inside Gmsh's own reader is an InputError, not a finding. The input is kept as
 # build-fuzz/findings/<target>-crash-* (or leak-, timeout-, oom-), to replay with
 # build-fuzz/tests/fuzz/fuzz_<target> FILE.
-#   bash tools/fuzz.sh            # CI: 60 s each
+#   bash tools/fuzz.sh            # 60 s each (CI: bash tools/fuzz.sh 30)
 #   bash tools/fuzz.sh 3600       # by hand: an hour each; the corpus grows in build-fuzz/corpus/
 set -euo pipefail
 cd "$(dirname "$0")/.."
