@@ -297,6 +297,17 @@ bool CoupledSolver::void_fraction_is_current() const {
   return located_x_ == p.x[0] && located_y_ == p.x[1];
 }
 
+namespace {
+// Sets a flag when it goes out of scope, by a return or an exception.
+struct SetOnExit {
+  explicit SetOnExit(std::atomic<bool>& f) : flag(f) {}
+  SetOnExit(const SetOnExit&) = delete;
+  SetOnExit& operator=(const SetOnExit&) = delete;
+  ~SetOnExit() { flag.store(true, std::memory_order_release); }
+  std::atomic<bool>& flag;
+};
+}  // namespace
+
 void CoupledSolver::step() {
   const Stopwatch step_clock;
   Stopwatch clock;
@@ -378,18 +389,16 @@ void CoupledSolver::step() {
       run(
           1,
           [&] {
-            Stopwatch gas_clock;
-            try {
+            {
+              // The DEM stops waiting for the gas however the gas's part ends.
+              const SetOnExit done{gas_done};
+              Stopwatch gas_clock;
               finish_gas_sources();
               sources_seconds = gas_clock.seconds();
               gas_clock.restart();
               advance_gas();
-            } catch (...) {
-              gas_done.store(true, std::memory_order_release);
-              throw;
+              gas_seconds = gas_clock.seconds();
             }
-            gas_seconds = gas_clock.seconds();
-            gas_done.store(true, std::memory_order_release);
             // The DEM's sub-steps were done first and step 1 is under way: take blocks of it.
             if (void_fraction_open.load(std::memory_order_acquire)) void_fraction_.share_work();
           },
