@@ -264,18 +264,95 @@ void DemSolver::step() {
 }
 
 void DemSolver::rebuild() {
-  const std::size_t n = p_.size();
-  // Keep the histories of the pairs in contact, keyed by particle ids, so that they survive
-  // the re-sort (after set_contact_histories() they are already there).
-  if (!histories_pending_) collect_histories(old_pairs_, old_walls_);
+  // Keep the histories of the pairs in contact so that they survive the re-sort: the lists
+  // themselves when the particles are those they were built for (the common case), else
+  // records keyed by particle ids (after set_contact_histories() they are already there).
+  const bool carry = !histories_pending_ && !nbr_offsets_.empty() && list_ids_ == p_.id;
+  if (carry) {
+    old_lists_.nbr_offsets.swap(nbr_offsets_);
+    old_lists_.nbr_partner.swap(nbr_partner_);
+    old_lists_.nbr_tx.swap(nbr_tx_);
+    old_lists_.nbr_ty.swap(nbr_ty_);
+    old_lists_.nbr_roll.swap(nbr_roll_);
+    old_lists_.wall_offsets.swap(wall_offsets_);
+    old_lists_.wall_feature.swap(wall_feature_);
+    old_lists_.wall_tx.swap(wall_tx_);
+    old_lists_.wall_ty.swap(wall_ty_);
+    old_lists_.wall_roll.swap(wall_roll_);
+  } else if (!histories_pending_) {
+    collect_histories(old_pairs_, old_walls_);
+  }
   histories_pending_ = false;
 
   sort_particles_by_cell();
   build_neighbour_list();
   build_wall_candidates();
+  if (carry) {
+    carry_histories();
+  } else {
+    restore_histories_by_id();
+  }
+  list_ids_ = p_.id;
 
-  // Restore the histories of the pairs still listed.
-  const auto np = static_cast<std::ptrdiff_t>(n);
+  for (int k = 0; k < 2; ++k) x_ref_[k] = p_.x[k];
+  wall_shift_ref_ = wall_shift_;
+  rebuild_needed_ = false;
+  ++stats_.rebuilds;
+}
+
+void DemSolver::carry_histories() {
+  // Particle i was particle order_[i] of the old lists. A pair is listed once, under either of
+  // its particles: looked for under the new first body, then under the partner (the history
+  // then in the other frame: delta_t and alpha change sign, as they do between the two bodies).
+  // The same values, to the bit, as the records keyed by ids.
+  const Lists& old = old_lists_;
+  const auto np = static_cast<std::ptrdiff_t>(p_.size());
+  const auto nonzero = [](double tx, double ty, double roll) {
+    return tx != 0 || ty != 0 || roll != 0;
+  };
+#pragma omp parallel for schedule(static) if (np >= kThreadedMin)
+  for (std::ptrdiff_t i = 0; i < np; ++i) {
+    const std::uint32_t oi = order_[i];
+    for (std::uint32_t k = nbr_offsets_[i]; k < nbr_offsets_[i + 1]; ++k) {
+      const std::uint32_t oj = order_[nbr_partner_[k]];
+      bool found = false;
+      for (std::uint32_t e = old.nbr_offsets[oi]; e < old.nbr_offsets[oi + 1]; ++e) {
+        if (old.nbr_partner[e] != oj) continue;
+        if (nonzero(old.nbr_tx[e], old.nbr_ty[e], old.nbr_roll[e])) {
+          nbr_tx_[k] = old.nbr_tx[e];
+          nbr_ty_[k] = old.nbr_ty[e];
+          nbr_roll_[k] = old.nbr_roll[e];
+        }
+        found = true;
+        break;
+      }
+      if (found) continue;
+      for (std::uint32_t e = old.nbr_offsets[oj]; e < old.nbr_offsets[oj + 1]; ++e) {
+        if (old.nbr_partner[e] != oi) continue;
+        if (nonzero(old.nbr_tx[e], old.nbr_ty[e], old.nbr_roll[e])) {
+          nbr_tx_[k] = -old.nbr_tx[e];
+          nbr_ty_[k] = -old.nbr_ty[e];
+          nbr_roll_[k] = -old.nbr_roll[e];
+        }
+        break;
+      }
+    }
+    for (std::uint32_t k = wall_offsets_[i]; k < wall_offsets_[i + 1]; ++k) {
+      for (std::uint32_t e = old.wall_offsets[oi]; e < old.wall_offsets[oi + 1]; ++e) {
+        if (old.wall_feature[e] != wall_feature_[k]) continue;
+        if (nonzero(old.wall_tx[e], old.wall_ty[e], old.wall_roll[e])) {
+          wall_tx_[k] = old.wall_tx[e];
+          wall_ty_[k] = old.wall_ty[e];
+          wall_roll_[k] = old.wall_roll[e];
+        }
+        break;
+      }
+    }
+  }
+}
+
+void DemSolver::restore_histories_by_id() {
+  const auto np = static_cast<std::ptrdiff_t>(p_.size());
 #pragma omp parallel for schedule(static) if (np >= kThreadedMin)
   for (std::ptrdiff_t i = 0; i < np; ++i) {
     if (!old_pairs_.empty()) {
@@ -304,11 +381,6 @@ void DemSolver::rebuild() {
       }
     }
   }
-
-  for (int k = 0; k < 2; ++k) x_ref_[k] = p_.x[k];
-  wall_shift_ref_ = wall_shift_;
-  rebuild_needed_ = false;
-  ++stats_.rebuilds;
 }
 
 void DemSolver::collect_histories(std::vector<PairRecord>& pairs,

@@ -101,6 +101,11 @@ class DemSolver {
   void rebuild();
   struct PairRecord;
   void collect_histories(std::vector<PairRecord>& pairs, std::vector<PairRecord>& walls) const;
+  // The histories of the lists before the rebuild (old_lists_), found through the re-sort's
+  // permutation: for the particles of the last rebuild, in the same order then.
+  void carry_histories();
+  // The same through the records keyed by particle ids (old_pairs_, old_walls_).
+  void restore_histories_by_id();
   void sort_particles_by_cell();
   void build_neighbour_list();
   void build_wall_candidates();
@@ -168,6 +173,15 @@ class DemSolver {
   };
   std::vector<PairRecord> old_pairs_, old_walls_;
   std::vector<std::uint32_t> order_;
+  // The lists before the rebuild, kept whole (their vectors swapped out, not copied), and the
+  // particles' ids when they were built: a rebuild of the same particles carries the histories
+  // over through order_, without sorting records by id (carry_histories).
+  struct Lists {
+    std::vector<std::uint32_t> nbr_offsets, nbr_partner, wall_offsets, wall_feature;
+    std::vector<double> nbr_tx, nbr_ty, nbr_roll, wall_tx, wall_ty, wall_roll;
+  };
+  Lists old_lists_;
+  std::vector<std::int64_t> list_ids_;
 };
 
 }  // namespace ember::dem

@@ -135,5 +135,34 @@ TEST(NeighbourSearch, ContactHistoriesSurviveARestart) {
   EXPECT_EQ(t.particles().temperature, s.particles().temperature);
 }
 
+// A rebuild carries the histories over through the re-sort's permutation, from the lists
+// themselves (DemSolver::carry_histories); a resumed solver's first rebuild finds them by
+// particle ids. While the particles fall into a bed (pairs then change the particle they are
+// listed under, and the history its sign), one bed rebuilds its lists every step by the one,
+// and a copy resumed from its own saved state every step by the other: the two go on bit for
+// bit (reference: the id-keyed hand-over, checked against the saved histories above).
+TEST(NeighbourSearch, HistoriesCarriedByTheListsMatchThoseKeyedByIds) {
+  DemSolver s = falling_bed(800);
+  s.advance(3000);
+  DemSolver t = s;
+  for (int step = 0; step < 3000; ++step) {
+    const DemSolver::ContactHistories saved = t.contact_histories();
+    t = DemSolver(t.settings(), LinearSpringDashpot(test::contact(0.9, 0.3, 5e-5)), t.walls(),
+                  t.particles(), t.time(), &saved);
+    s.particles_changed();
+    s.advance(1);
+    t.advance(1);
+  }
+  EXPECT_EQ(t.particles().id, s.particles().id);
+  EXPECT_EQ(t.particles().x[0], s.particles().x[0]);
+  EXPECT_EQ(t.particles().x[1], s.particles().x[1]);
+  EXPECT_EQ(t.particles().omega, s.particles().omega);
+  const DemSolver::ContactHistories a = s.contact_histories(), b = t.contact_histories();
+  EXPECT_EQ(a.pair_first, b.pair_first);
+  EXPECT_EQ(a.pair_tx, b.pair_tx);
+  EXPECT_EQ(a.pair_roll, b.pair_roll);
+  EXPECT_EQ(a.wall_tx, b.wall_tx);
+}
+
 }  // namespace
 }  // namespace ember::dem
