@@ -1,6 +1,5 @@
 #include "coupling/void_fraction.hpp"
 
-#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -71,8 +70,7 @@ constexpr std::size_t kBlock = 1024;
 
 void VoidFraction::compute(const dem::ParticleStore2& p) {
   begin(p);
-  const int threads = p.size() >= 2 * kBlock ? omp_get_max_threads() : 1;
-#pragma omp parallel num_threads(threads)
+#pragma omp parallel if (p.size() >= 2 * kBlock)
   share_work();
   finish();
 }
