@@ -1,6 +1,5 @@
 #include "coupling/void_fraction.hpp"
 
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
