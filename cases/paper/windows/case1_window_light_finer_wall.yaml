@@ -1,6 +1,6 @@
 # case1_window_light_fine_wall.yaml with the first cell on the tube halved again, 0.0625 mm in place of
 # 0.125 mm (the layer still 2 mm thick, ratio 1.2): is the bed's h gas converged with the wall cell
-# (docs/results.md, "Cases 1-4 on the cases' mesh")?
+# (docs/results.md, "Cases 1-5 on the cases' mesh")?
 # case1_window_light.yaml with the quadrangles on the tube 0.125 mm thick at the wall in place of
 # 0.25 mm (8,782 cells; the mesh of cases/paper/caseN.yaml since session 8): does the bed's h gas
 # on top of the tube, where the cap of slow beads

@@ -1,6 +1,6 @@
 # Case 4 over the 1.0-2.5 s window on the cases' mesh since session 8 (0.125 x 0.5 mm quadrangles
 # in a 2 mm layer on the tube, 12 mm cells above 0.3 m; 8,782 cells), as
-# case1_window_light_fine_wall.yaml for Case 1 (docs/results.md, "Cases 1-4 on the cases' mesh").
+# case1_window_light_fine_wall.yaml for Case 1 (docs/results.md, "Cases 1-5 on the cases' mesh").
 # Case 4 of the paper (Table 2): 7,600 glass beads of 1.5 mm, inlet gas velocity 1.2 m/s
 # (u_mf 0.9 m/s from Ergun at a voidage of 0.41, DESIGN.md). One run fills the bed at random,
 # lets it settle around the tube (written as packed_bed.h5), then switches the gas on for 20 s;
