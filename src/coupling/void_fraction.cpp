@@ -32,10 +32,8 @@ VoidFraction::VoidFraction(const mesh::Mesh& mesh, const CellLocator& locator,
 
 void VoidFraction::shares_of(const dem::ParticleStore2& p, std::size_t i, Chunk& out) {
   const Vec2 centre = p.position(i);
-  const auto id = static_cast<std::size_t>(p.id[i]);
-  const int home = id < cell_by_id_.size() ? locator_.locate_from(cell_by_id_[id], centre)
-                                           : locator_.locate(centre);
-  if (id < cell_by_id_.size()) cell_by_id_[id] = home;
+  const int home = locator_.locate_from(p.cell_hint[i], centre);
+  p.cell_hint[i] = home;
   const std::size_t first = out.cells.size();
   if (home < 0) {
     ++out.outside;
@@ -76,14 +74,8 @@ void VoidFraction::compute(const dem::ParticleStore2& p) {
 
 void VoidFraction::begin(const dem::ParticleStore2& p) {
   const std::size_t n = p.size();
-  std::int64_t max_id = -1;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (p.id[i] < 0) throw Error("void fraction: a particle with a negative id");
-    max_id = std::max(max_id, p.id[i]);
-  }
-  // Ids are numbered from 0 by the fill and the insertion; far sparser ones go without hints.
-  const bool hints = max_id < static_cast<std::int64_t>(64 * (n + 1024));
-  cell_by_id_.resize(hints ? static_cast<std::size_t>(max_id + 1) : 0, -1);
+  // A store filled other than by add() has no hints yet.
+  if (p.cell_hint.size() != n) p.cell_hint.assign(n, -1);
   chunks_.resize((n + kBlock - 1) / kBlock);
   particles_ = &p;
   queue_->failure = nullptr;

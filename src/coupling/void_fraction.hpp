@@ -109,9 +109,6 @@ class VoidFraction {
   CellSmoothing::Work smoothing_work_;
   CellShares shares_;
   std::size_t outside_ = 0;
-  // Each particle's cell in the last compute(), by particle id (-1: none yet): where the search
-  // starts (CellLocator::locate_from). By id, as the DEM reorders its particles.
-  std::vector<int> cell_by_id_;
 };
 
 }  // namespace ember::coupling

@@ -38,6 +38,7 @@ template <int Dim>
 void ParticleStore<Dim>::reserve(std::size_t n) {
   for_each_array(*this, [n](auto& a) { a.reserve(n); });
   id.reserve(n);
+  cell_hint.reserve(n);
 }
 
 template <int Dim>
@@ -53,6 +54,7 @@ void ParticleStore<Dim>::add(std::int64_t particle_id, const Vec<Dim>& position,
   heat_capacity[i] = particle_heat_capacity;
   temperature[i] = particle_temperature;
   id.push_back(particle_id);
+  cell_hint.push_back(-1);
 }
 
 template <int Dim>
@@ -61,6 +63,12 @@ void ParticleStore<Dim>::permute(const std::vector<std::uint32_t>& order) {
   for_each_array(*this, [&](auto& a) { permute_array(a, order, tmp); });
   std::vector<std::int64_t> tmp_id;
   permute_array(id, order, tmp_id);
+  if (cell_hint.size() == order.size()) {
+    std::vector<std::int32_t> tmp_hint;
+    permute_array(cell_hint, order, tmp_hint);
+  } else {
+    cell_hint.assign(order.size(), -1);
+  }
 }
 
 template struct ParticleStore<2>;

@@ -41,6 +41,13 @@ struct ParticleStore {
   // Global id: stable across re-sorting, restarts and (later) MPI ranks.
   std::vector<std::int64_t> id;
 
+  // The gas cell the coupling last found the centre in (-1: none yet), where its next search
+  // starts (coupling::VoidFraction). Kept here, in the particles' order, so that the search
+  // reads it in sequence and it follows the re-sorts. A hint, never an input to the physics
+  // (the search gives the same cell from any start): mutable, as finding a particle does not
+  // change it. Not written to checkpoints.
+  mutable std::vector<std::int32_t> cell_hint;
+
   [[nodiscard]] std::size_t size() const { return radius.size(); }
 
   void reserve(std::size_t n);
