@@ -155,7 +155,7 @@ void CoupledSolver::smooth_gas_temperature() {
   for (std::size_t c = 0; c < nc; ++c) {
     smoothed_temperature_[c] = t[c] - smoothing_reference_temperature_;
   }
-  smoothing->smooth(smoothed_temperature_, smoothing_work_[0]);
+  smoothing->smooth(smoothed_temperature_, smoothing_work_);
   for (double& v : smoothed_temperature_) v += smoothing_reference_temperature_;
 }
 

@@ -199,9 +199,9 @@ class CoupledSolver {
   std::array<std::vector<double>, 2> net_force_;       // S_explicit - beta u^n, smoothed
   std::vector<double> smoothed_temperature_;    // the gas temperature the particles see, smoothed
   double smoothing_reference_temperature_ = 0;  // T_ref of smoothed_temperature_
-  // The smoothing's vectors for the gas temperature and the four source fields (the solids
-  // fraction's are the void fraction's own: the two are smoothed at once).
-  std::array<CellSmoothing::Work, 4> smoothing_work_;
+  // The smoothing's work space for the gas temperature and the source fields (the solids
+  // fraction's is the void fraction's own: the two may be smoothed at once).
+  CellSmoothing::Work smoothing_work_;
   double heat_exchange_number_ = 0;                     // of the last exchange
   std::optional<cfd::LeastSquaresGradient> gradients_;  // for GasAtParticle::linear
   GasSlopes slopes_;

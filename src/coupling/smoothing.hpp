@@ -15,6 +15,9 @@
 // left as it is. The matrix depends on the mesh only, so it is factorised once (sparse LDL^T) and
 // each smoothing is two triangular solves; the orthogonal part of the face diffusion only (the
 // non-orthogonal correction would make it iterative, and the kernel's exact shape is no target).
+// Several fields are solved together, their values side by side in each row, so that the
+// factor (larger than a core's cache on the cases' meshes) is read once for all of them; the
+// arithmetic is that of Eigen's SimplicialLDLT::solve, field by field, to the bit.
 //
 // Usage: CellSmoothing s(mesh, 0.002); CellSmoothing::Work w; s.smooth(per_volume_field, w);
 // The object is not changed by smoothing: threads may smooth at once, each with its own Work.
@@ -22,7 +25,6 @@
 // Gaussian of the same width); walls reflect it (no flux), they do not absorb it.
 #pragma once
 
-#include <Eigen/SparseCholesky>
 #include <span>
 #include <vector>
 
@@ -36,20 +38,28 @@ class CellSmoothing {
   // sigma: the kernel's standard deviation in each direction [m], > 0.
   CellSmoothing(const mesh::Mesh& mesh, double sigma);
 
-  // The vectors of one solve, held by the caller so that several may run at once.
+  // The work space of one solve, held by the caller so that several may run at once.
   struct Work {
-    cfd::Vector rhs, solution;
+    std::vector<double> panel;  // the fields' values side by side, in the factor's order
   };
 
   // phi (a density: per unit volume) replaced by its smoothed field, in place.
   void smooth(std::span<double> phi, Work& work) const;
-  // Several fields at once, side by side on the threads there are (the same result as one by
-  // one); work[k] for fields[k], at least as many as fields.
-  void smooth(std::span<const std::span<double>> fields, std::span<Work> work) const;
+  // Several fields at once (the same result as one by one), each of the cells' length.
+  void smooth(std::span<const std::span<double>> fields, Work& work) const;
 
  private:
+  // Solves L D L^T y = P V phi for `Fields` fields at once, P^T y into them.
+  template <int Fields>
+  void solve(std::span<const std::span<double>> fields, Work& work) const;
+
   const mesh::Mesh& mesh_;
-  Eigen::SimplicialLDLT<cfd::SparseMatrix> factors_;
+  // P A P^T = L D L^T (SimplicialLDLT with AMD), kept as plain arrays: L's strictly lower
+  // part by columns (rows ascending within a column, as Eigen stores it), 1 / D, and P as
+  // the row each cell goes to.
+  std::vector<int> column_start_, row_;
+  std::vector<double> value_, inverse_diagonal_;
+  std::vector<int> permuted_row_;
 };
 
 }  // namespace ember::coupling

@@ -3,6 +3,7 @@
 // on cells smaller than a particle.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +14,9 @@
 #include <utility>
 #include <vector>
 
+#include "cfd/boundary_condition.hpp"
+#include "cfd/discretisation.hpp"
+#include "cfd/linear_system.hpp"
 #include "core/error.hpp"
 #include "coupling/smoothing.hpp"
 #include "coupling/void_fraction.hpp"
@@ -49,10 +53,9 @@ TEST(CellSmoothing, KeepsTheIntegralAndUniformFields) {
   for (double v : uniform) ASSERT_NEAR(v, 0.42, 1e-13);
 }
 
-// Four fields at once, on the threads there are (each with its work vectors), give the bits of
-// four one at a time; and two callers with their own work vectors may smooth at once (the
-// coupled step smooths the solids fraction on the DEM's thread while the gas's thread smooths
-// the sources): the object holds no state of a solve.
+// Four and five fields at once give the bits of the fields one at a time; and two callers with
+// their own work spaces may smooth at once (the coupled step smooths the solids fraction on the
+// DEM's thread while the gas's thread smooths the sources): the object holds no state of a solve.
 TEST(CellSmoothing, FieldsAtOnceAndConcurrentCallsMatchOneByOne) {
   const auto mesh =
       mesh::load_mesh(std::filesystem::path(EMBER_SOURCE_DIR) / "cases/quick/bed_with_tube.geo");
@@ -67,12 +70,20 @@ TEST(CellSmoothing, FieldsAtOnceAndConcurrentCallsMatchOneByOne) {
   alone = together;
   CellSmoothing::Work work;
   for (auto& field : alone) smoothing.smooth(field, work);
-  std::array<CellSmoothing::Work, 4> works;
   const std::array<std::span<double>, 4> spans{together[0], together[1], together[2], together[3]};
-  smoothing.smooth(spans, works);
+  smoothing.smooth(spans, work);
   for (std::size_t k = 0; k < 4; ++k) EXPECT_EQ(together[k], alone[k]) << "field " << k;
-  // Too few work vectors for the fields: an error, not a write past the end.
-  EXPECT_THROW(smoothing.smooth(spans, std::span(works).first(3)), Error);
+  // Five fields: a panel of four and one of one, in one work space.
+  std::array<std::vector<double>, 5> five{alone[0], alone[1], alone[2], alone[3], together[0]};
+  std::array<std::vector<double>, 5> five_alone = five;
+  for (auto& field : five_alone) smoothing.smooth(field, work);
+  const std::array<std::span<double>, 5> five_spans{five[0], five[1], five[2], five[3], five[4]};
+  smoothing.smooth(five_spans, work);
+  for (std::size_t k = 0; k < 5; ++k) EXPECT_EQ(five[k], five_alone[k]) << "field " << k;
+  // A field of the wrong length: an error, not a read past the end.
+  std::vector<double> short_field(5, 1.0);
+  const std::array<std::span<double>, 1> wrong{short_field};
+  EXPECT_THROW(smoothing.smooth(wrong, work), Error);
   // Two threads, each its own field and work, at the same time.
   std::array<std::vector<double>, 2> concurrent{alone[0], alone[1]};
   std::array<std::vector<double>, 2> expected{alone[0], alone[1]};
@@ -88,6 +99,47 @@ TEST(CellSmoothing, FieldsAtOnceAndConcurrentCallsMatchOneByOne) {
   }
   EXPECT_EQ(concurrent[0], expected[0]);
   EXPECT_EQ(concurrent[1], expected[1]);
+}
+
+// The smoothed field solves the system the header states, (V - L^2 lap) phi~ = V phi with
+// L^2 = sigma^2 / 2 and no flux through the boundary, assembled here on its own: checks the
+// solve (its permutation, factor and order) against the matrix itself.
+TEST(CellSmoothing, SolvesTheImplicitDiffusionStep) {
+  const auto mesh =
+      mesh::load_mesh(std::filesystem::path(EMBER_SOURCE_DIR) / "cases/quick/bed_with_tube.geo");
+  const double sigma = 2e-3;
+  const CellSmoothing smoothing(mesh, sigma);
+  cfd::BoundaryCoefficients no_flux(mesh);
+  for (int f = mesh.n_internal_faces(); f < mesh.n_faces(); ++f) {
+    no_flux.set_fixed_gradient(f - mesh.n_internal_faces(), cfd::boundary_delta(mesh, f), 0.0);
+  }
+  cfd::LinearSystem system(mesh);
+  const std::vector<double> gamma(static_cast<std::size_t>(mesh.n_faces()), 0.5 * sigma * sigma);
+  cfd::add_diffusion(mesh, gamma, no_flux, {}, system);
+  for (int c = 0; c < mesh.n_cells(); ++c) system.diag[c] += mesh.cell_volumes[c];
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const auto n = static_cast<std::size_t>(mesh.n_cells());
+  std::array<std::vector<double>, 3> fields;
+  for (auto& field : fields) {
+    field.resize(n);
+    for (double& v : field) v = u(rng) < 0.2 ? u(rng) : 0.0;
+  }
+  const std::array<std::vector<double>, 3> given = fields;
+  CellSmoothing::Work work;
+  const std::array<std::span<double>, 3> spans{fields[0], fields[1], fields[2]};
+  smoothing.smooth(spans, work);
+  std::vector<double> product(n);
+  for (std::size_t k = 0; k < 3; ++k) {
+    system.multiply(mesh, fields[k], product);
+    double scale = 0, worst = 0;
+    for (std::size_t c = 0; c < n; ++c) {
+      const double rhs = mesh.cell_volumes[c] * given[k][c];
+      scale = std::max(scale, std::abs(rhs));
+      worst = std::max(worst, std::abs(product[c] - rhs));
+    }
+    EXPECT_LT(worst, 1e-12 * scale) << "field " << k;
+  }
 }
 
 // The kernel's width: (1 - L^2 lap)^-1 has the Fourier symbol 1 / (1 + L^2 k^2), whose second
