@@ -233,21 +233,39 @@ void DemSolver::step() {
   const double* xr = x_ref_[0].data();
   const double* yr = x_ref_[1].data();
 
+  const double* r = p_.radius.data();
+  const double* t = p_.temperature.data();
+  packed_.resize(p_.size());
+  load_.resize(p_.size());
+  PackedParticle* pk = packed_.data();
+  Load* load = load_.data();
+  const double m0 = n > 0 ? m[0] : 0, inertia0 = n > 0 ? inertia[0] : 0, r0 = n > 0 ? r[0] : 0;
+
   // Half kick and drift; the largest displacement since the last rebuild decides the next one.
+  // The pair loop's copy of each particle is made here, where its motion is in registers
+  // (compute_loads would read the arrays again), unless a rebuild re-sorts them after.
   double max_d2 = 0;
-#pragma omp parallel for schedule(static) if (n >= kThreadedMin) reduction(max : max_d2)
+  bool one_kind = true;
+#pragma omp parallel for schedule(static) if (n >= kThreadedMin) reduction(max : max_d2) \
+    reduction(&& : one_kind)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (any_frozen && frozen[i]) continue;
-    const double h = 0.5 * dt / m[i];
-    vx[i] += h * fx[i];
-    vy[i] += h * fy[i];
-    w[i] += 0.5 * dt * tq[i] / inertia[i];
-    x[i] += dt * vx[i];
-    y[i] += dt * vy[i];
-    const double dx = x[i] - xr[i];
-    const double dy = y[i] - yr[i];
-    max_d2 = std::max(max_d2, dx * dx + dy * dy);
+    if (!(any_frozen && frozen[i])) {
+      const double h = 0.5 * dt / m[i];
+      vx[i] += h * fx[i];
+      vy[i] += h * fy[i];
+      w[i] += 0.5 * dt * tq[i] / inertia[i];
+      x[i] += dt * vx[i];
+      y[i] += dt * vy[i];
+      const double dx = x[i] - xr[i];
+      const double dy = y[i] - yr[i];
+      max_d2 = std::max(max_d2, dx * dx + dy * dy);
+    }
+    pk[i] = {x[i], y[i], vx[i], vy[i], w[i], r[i], m[i], t[i]};
+    load[i] = {};
+    one_kind = one_kind && m[i] == m0 && inertia[i] == inertia0 && r[i] == r0;
   }
+  packed_current_ = true;
+  one_pair_kind_ = one_kind;
 
   time_ += dt;
   ++step_count_;
@@ -256,7 +274,10 @@ void DemSolver::step() {
   for (std::size_t k = 0; k < wall_shift_.size(); ++k) {
     max_wall = std::max(max_wall, norm(wall_shift_[k] - wall_shift_ref_[k]));
   }
-  if (rebuild_needed_ || std::sqrt(max_d2) + max_wall > 0.5 * settings_.skin) rebuild();
+  if (rebuild_needed_ || std::sqrt(max_d2) + max_wall > 0.5 * settings_.skin) {
+    rebuild();
+    packed_current_ = false;  // the particles are in another order now
+  }
 
   // Loads at the new positions, with the second half kick and Eq. 13 for the temperature
   // done particle by particle as soon as its loads are summed.
@@ -557,17 +578,37 @@ void DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step) 
   std::int64_t pw_contacts = 0;
 
   // What a partner contributes, packed in one cache line per particle: the pair loop reads
-  // one line per partner instead of eight arrays. Loads accumulate in `load_` likewise.
-  packed_.resize(p_.size());
-  load_.resize(p_.size());
-#pragma omp parallel for schedule(static) if (n >= kThreadedMin)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    packed_[i] = {p_.x[0][i],  p_.x[1][i],   p_.v[0][i], p_.v[1][i],
-                  p_.omega[i], p_.radius[i], p_.mass[i], p_.temperature[i]};
-    load_[i] = {};
+  // one line per partner instead of eight arrays. Loads accumulate in `load_` likewise. Made
+  // by step()'s drift when it can be (packed_current_).
+  if (!packed_current_) {
+    packed_.resize(p_.size());
+    load_.resize(p_.size());
+    const double m0 = n > 0 ? p_.mass[0] : 0, inertia0 = n > 0 ? p_.inertia[0] : 0;
+    const double r0 = n > 0 ? p_.radius[0] : 0;
+    bool one_kind = true;
+#pragma omp parallel for schedule(static) if (n >= kThreadedMin) reduction(&& : one_kind)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      packed_[i] = {p_.x[0][i],  p_.x[1][i],   p_.v[0][i], p_.v[1][i],
+                    p_.omega[i], p_.radius[i], p_.mass[i], p_.temperature[i]};
+      load_[i] = {};
+      one_kind = one_kind && p_.mass[i] == m0 && p_.inertia[i] == inertia0 && p_.radius[i] == r0;
+    }
+    one_pair_kind_ = one_kind;
   }
+  packed_current_ = false;  // the caller may change the particles before the next call
   const PackedParticle* pk = packed_.data();
   Load* load = load_.data();
+  // One kind of pair (a bed of one bead): its constants once, for every contact.
+  ContactInput one_kind_pair{};
+  ContactDamping one_kind_eta{};
+  if (one_pair_kind_ && n > 0) {
+    const double m = p_.mass[0];
+    const double ii = rolling ? p_.inertia[0] + m * p_.radius[0] * p_.radius[0] : 0.0;
+    one_kind_pair.effective_mass = m * m / (m + m);
+    one_kind_pair.rolling_inertia = rolling ? ii * ii / (ii + ii) : 0.0;
+    one_kind_eta = law.damping(one_kind_pair);
+  }
+  const bool one_kind = one_pair_kind_;
 
   // Particle pairs, Newton's third law applied at once (each pair computed once, its loads
   // added to both bodies). The particles are sorted by cell, so a band of kBandRows cell rows
@@ -584,8 +625,8 @@ void DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step) 
       // same masses and inertias (in a bed of one bead size, all of them): two square roots and
       // three divisions a contact saved, the result the same to the bit.
       std::array<double, 4> cached_pair{-1.0, -1.0, -1.0, -1.0};
-      ContactInput cached{};
-      ContactDamping eta{};
+      ContactInput cached = one_kind_pair;
+      ContactDamping eta = one_kind_eta;
       for (std::uint32_t i = band_start_[band]; i < band_start_[band + 1]; ++i) {
         const PackedParticle& a = pk[i];
         Load acc = load[i];
@@ -615,15 +656,18 @@ void DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step) 
           in.relative_velocity = (Vec2{{a.vx, a.vy}} + cross(a.omega, li * nrm)) -
                                  (Vec2{{b.vx, b.vy}} + cross(b.omega, -lj * nrm));
           in.relative_omega = a.omega - b.omega;
-          // The bodies' inertias about the contact point, needed only for rolling resistance.
-          const double ii = rolling ? p_.inertia[i] + a.mass * a.radius * a.radius : 0.0;
-          const double ij = rolling ? p_.inertia[j] + b.mass * b.radius * b.radius : 0.0;
-          const std::array<double, 4> pair{a.mass, b.mass, ii, ij};
-          if (pair != cached_pair) {
-            cached.effective_mass = a.mass * b.mass / (a.mass + b.mass);
-            cached.rolling_inertia = rolling ? ii * ij / (ii + ij) : 0.0;  // Ai et al. 2011, Eq. 18
-            eta = law.damping(cached);
-            cached_pair = pair;
+          if (!one_kind) {
+            // The bodies' inertias about the contact point, needed only for rolling resistance.
+            const double ii = rolling ? p_.inertia[i] + a.mass * a.radius * a.radius : 0.0;
+            const double ij = rolling ? p_.inertia[j] + b.mass * b.radius * b.radius : 0.0;
+            const std::array<double, 4> pair{a.mass, b.mass, ii, ij};
+            if (pair != cached_pair) {
+              cached.effective_mass = a.mass * b.mass / (a.mass + b.mass);
+              cached.rolling_inertia =
+                  rolling ? ii * ij / (ii + ij) : 0.0;  // Ai et al. 2011, Eq. 18
+              eta = law.damping(cached);
+              cached_pair = pair;
+            }
           }
           in.effective_mass = cached.effective_mass;
           in.rolling_inertia = cached.rolling_inertia;

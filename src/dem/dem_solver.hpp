@@ -157,6 +157,8 @@ class DemSolver {
     double x, y, vx, vy, omega, radius, mass, temperature;
   };
   std::vector<PackedParticle> packed_;
+  bool packed_current_ = false;  // packed_ and a zeroed load_ made by step() for this step
+  bool one_pair_kind_ = false;   // all particles of one mass, inertia and radius
   // Loads summed by the pair loop, one 32-byte record per particle.
   struct Load {
     double fx = 0, fy = 0, torque = 0, heat = 0;
