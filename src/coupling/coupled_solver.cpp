@@ -276,8 +276,11 @@ int CoupledSolver::advance_particles(int done, const std::atomic<bool>* stop) {
   if (done == 0) std::fill(feature_heat_.begin(), feature_heat_.end(), 0.0);
   int s = done;
   for (; s < settings_.dem_steps; ++s) {
-    if (stop != nullptr && stop->load(std::memory_order_acquire)) return s;
-    dem_->step();
+    // Stopped before a step, or between two parts of one: the rest goes on after.
+    if (stop != nullptr && stop->load(std::memory_order_acquire) && !dem_->step_pending()) {
+      return s;
+    }
+    if (!dem_->step(stop)) return s;
     const std::vector<double>& q = dem_->feature_heat_rate();
     for (std::size_t f = 0; f < q.size(); ++f) feature_heat_[f] += q[f];
   }

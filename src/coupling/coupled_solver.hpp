@@ -170,8 +170,9 @@ class CoupledSolver {
   // loaded into the gas solvers, ahead of step 4.
   void finish_gas_sources();
   void smooth_sources(const CellSmoothing& smoothing);
-  // Step 3 from sub-step `done` on; stops before a sub-step once *stop is set. Returns the
-  // sub-steps done so far (dem_steps when complete).
+  // Step 3 from sub-step `done` on; once *stop is set it stops before a sub-step or between two
+  // parts of one (DemSolver::step). Returns the sub-steps done (dem_steps when complete); an
+  // unfinished one is finished by the next call.
   int advance_particles(int done, const std::atomic<bool>* stop);
   void advance_gas();  // step 4
   // The exchange's sources into the gas solvers (finish_gas_sources).

@@ -19,6 +19,10 @@ constexpr std::size_t kSumBlock = 4096;
 // (and a few-particle test on an oversubscribed machine would spin for nothing).
 constexpr std::ptrdiff_t kThreadedMin = 2048;
 
+bool stop_requested(const std::atomic<bool>* stop) {
+  return stop != nullptr && stop->load(std::memory_order_acquire);
+}
+
 template <typename F>
 double deterministic_sum(std::size_t n, F&& term) {
   const std::size_t blocks = (n + kSumBlock - 1) / kSumBlock;
@@ -216,7 +220,21 @@ double DemSolver::kinetic_energy() const {
   });
 }
 
-void DemSolver::step() {
+bool DemSolver::step(const std::atomic<bool>* stop) {
+  bool progressed = false;
+  if (!step_pending_) {
+    drift();
+    step_pending_ = true;
+    progressed = true;
+  }
+  // Loads at the new positions, with the second half kick and Eq. 13 for the temperature
+  // done particle by particle as soon as its loads are summed.
+  if (!compute_loads(true, stop, progressed)) return false;
+  step_pending_ = false;
+  return true;
+}
+
+void DemSolver::drift() {
   const double dt = settings_.time_step;
   const auto n = static_cast<std::ptrdiff_t>(p_.size());
   const bool any_frozen = !frozen.empty();
@@ -278,10 +296,6 @@ void DemSolver::step() {
     rebuild();
     packed_current_ = false;  // the particles are in another order now
   }
-
-  // Loads at the new positions, with the second half kick and Eq. 13 for the temperature
-  // done particle by particle as soon as its loads are summed.
-  compute_loads(true);
 }
 
 void DemSolver::rebuild() {
@@ -430,6 +444,9 @@ void DemSolver::collect_histories(std::vector<PairRecord>& pairs,
 }
 
 DemSolver::ContactHistories DemSolver::contact_histories() const {
+  if (step_pending_) {
+    throw Error("DEM: the contact histories asked for in the middle of a step (finish it first)");
+  }
   std::vector<PairRecord> pairs, walls;
   if (histories_pending_) {
     pairs = old_pairs_;  // restored, not yet applied to a list
@@ -560,27 +577,29 @@ void DemSolver::build_wall_candidates() {
   }
 }
 
-void DemSolver::compute_loads(bool finish_step) {
-  std::visit([this, finish_step](
-                 const auto& law) { compute_loads_with(law, settings_.time_step, finish_step); },
-             law_);
+bool DemSolver::compute_loads(bool finish_step, const std::atomic<bool>* stop, bool progressed) {
+  return std::visit(
+      [&](const auto& law) {
+        return compute_loads_with(law, settings_.time_step, finish_step, stop, progressed);
+      },
+      law_);
 }
 
 template <typename Law>
-void DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step) {
+bool DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step,
+                                   const std::atomic<bool>* stop, bool progressed) {
   const bool any_frozen = !frozen.empty();
   const double two_k_pp = 2.0 * settings_.particle_conductivity;
   const double two_k_pw = 2.0 * settings_.wall_conductivity;
   const Vec2 g = settings_.gravity;
   const bool rolling = law.has_rolling_friction();
   const auto n = static_cast<std::ptrdiff_t>(p_.size());
-  std::int64_t pp_contacts = 0;
   std::int64_t pw_contacts = 0;
 
   // What a partner contributes, packed in one cache line per particle: the pair loop reads
   // one line per partner instead of eight arrays. Loads accumulate in `load_` likewise. Made
   // by step()'s drift when it can be (packed_current_).
-  if (!packed_current_) {
+  if (load_part_ == LoadPart::pack && !packed_current_) {
     packed_.resize(p_.size());
     load_.resize(p_.size());
     const double m0 = n > 0 ? p_.mass[0] : 0, inertia0 = n > 0 ? p_.inertia[0] : 0;
@@ -595,7 +614,10 @@ void DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step) 
     }
     one_pair_kind_ = one_kind;
   }
-  packed_current_ = false;  // the caller may change the particles before the next call
+  if (load_part_ == LoadPart::pack) {
+    load_part_ = LoadPart::even_bands;
+    pair_contacts_ = 0;
+  }
   const PackedParticle* pk = packed_.data();
   Load* load = load_.data();
   // One kind of pair (a bed of one bead): its constants once, for every contact.
@@ -617,10 +639,21 @@ void DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step) 
   // and every particle's sum comes in the same order whatever the number of threads.
   const std::size_t bands = band_start_.size() - 1;
   for (std::size_t parity = 0; parity < 2; ++parity) {
-    const auto half = static_cast<std::ptrdiff_t>((bands + 1 - parity) / 2);
-#pragma omp parallel for schedule(dynamic, 1) if (n >= kThreadedMin) reduction(+ : pp_contacts)
-    for (std::ptrdiff_t hb = 0; hb < half; ++hb) {
-      const std::size_t band = 2 * static_cast<std::size_t>(hb) + parity;
+    if (load_part_ != (parity == 0 ? LoadPart::even_bands : LoadPart::odd_bands)) continue;
+    std::int64_t pp_contacts = 0;
+    const std::size_t half = (bands + 1 - parity) / 2;
+    // The team's threads take the bands in order from a counter, each until none is left or
+    // `stop` is set (after a band of its own, when the call has done nothing yet); each
+    // finishes the band it took, so the bands below the counter are then all done, and a later
+    // call takes the rest (next_band_).
+    const std::size_t first = next_band_;
+    std::atomic<std::size_t> next{first};
+#pragma omp parallel if (n >= kThreadedMin) reduction(+ : pp_contacts)
+    for (bool done_one = progressed;; done_one = true) {
+      if (done_one && stop_requested(stop)) break;
+      const std::size_t hb = next.fetch_add(1, std::memory_order_relaxed);
+      if (hb >= half) break;
+      const std::size_t band = 2 * hb + parity;
       // The constants of the last pair (m*, I_r and the damping), kept while the pairs have the
       // same masses and inertias (in a bed of one bead size, all of them): two square roots and
       // three divisions a contact saved, the result the same to the bit.
@@ -696,9 +729,16 @@ void DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step) 
         load[i] = acc;
       }
     }
+    pair_contacts_ += pp_contacts;
+    next_band_ = std::min(next.load(), half);
+    progressed = progressed || next_band_ > first;
+    if (next_band_ < half) return false;  // stopped: the rest of this part at the next call
+    next_band_ = 0;
+    load_part_ = parity == 0 ? LoadPart::odd_bands : LoadPart::walls;
   }
+  if (progressed && stop_requested(stop)) return false;
 
-  // Walls, gravity and the external loads, per particle; then the end of the step.
+    // Walls, gravity and the external loads, per particle; then the end of the step.
 #pragma omp parallel for schedule(static) if (n >= kThreadedMin) reduction(+ : pw_contacts)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const PackedParticle& a = pk[i];
@@ -825,8 +865,11 @@ void DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step) 
     feature_heat_rate_[feature] += wall_heat_[k];
     wall_heat_rate_[walls_.feature_wall(feature)] += wall_heat_[k];
   }
-  stats_.particle_contacts = pp_contacts;
+  stats_.particle_contacts = pair_contacts_;
   stats_.wall_contacts = pw_contacts;
+  load_part_ = LoadPart::pack;
+  packed_current_ = false;  // the caller may change the particles before the next step
+  return true;
 }
 
 }  // namespace ember::dem

@@ -15,6 +15,7 @@
 // number of OpenMP threads: results are bit-identical on any thread count.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <vector>
 
@@ -53,12 +54,19 @@ class DemSolver {
   DemSolver(const DemSettings& settings, ContactModel law, WallSet walls, ParticleStore2 particles,
             double start_time = 0.0, const ContactHistories* resume = nullptr);
 
-  // One DEM step of settings.time_step.
-  void step();
+  // One DEM step of settings.time_step. With `stop`, the step goes in parts (the drift with any
+  // rebuild; the pairs of each band of cell rows, even bands then odd; the walls and the second
+  // half kick): when *stop is set after a part the call returns false with the step
+  // unfinished, and the next call goes on from there (each call does at least one part).
+  // CoupledSolver: the gas's thread, its own step done, waits for a part of a DEM step, not a whole
+  // one, before the two threads share the rest. Returns whether the step is done.
+  bool step(const std::atomic<bool>* stop = nullptr);
   void advance(std::int64_t steps) {
     for (std::int64_t s = 0; s < steps; ++s) step();
   }
 
+  // A step begun with a stop and not yet finished (step()).
+  [[nodiscard]] bool step_pending() const { return step_pending_; }
   [[nodiscard]] double time() const { return time_; }
   [[nodiscard]] std::int64_t step_count() const { return step_count_; }
   // A resumed run carries on the saved run's step count (checkpoint names, logs, summary).
@@ -109,11 +117,17 @@ class DemSolver {
   void sort_particles_by_cell();
   void build_neighbour_list();
   void build_wall_candidates();
-  // finish_step: also the second half kick and the temperature update of step().
-  void compute_loads(bool finish_step = false);
+  // step()'s first part: the half kick, the drift and any rebuild.
+  void drift();
+  // finish_step: also the second half kick and the temperature update of step(). From the
+  // part load_part_ names; false if `stop` was set before a part (load_part_ then names it),
+  // which is not looked at before the first part unless `progressed` (step() drifted first).
+  bool compute_loads(bool finish_step = false, const std::atomic<bool>* stop = nullptr,
+                     bool progressed = false);
   void restore_histories(const ContactHistories& h);
   template <typename Law>
-  void compute_loads_with(const Law& law, double dt, bool finish_step);
+  bool compute_loads_with(const Law& law, double dt, bool finish_step,
+                          const std::atomic<bool>* stop, bool progressed);
   void update_walls(double t);
 
   DemSettings settings_;
@@ -158,7 +172,13 @@ class DemSolver {
   };
   std::vector<PackedParticle> packed_;
   bool packed_current_ = false;  // packed_ and a zeroed load_ made by step() for this step
-  bool one_pair_kind_ = false;   // all particles of one mass, inertia and radius
+  // Where an unfinished step stands (step() with a stop): its loads' next part.
+  enum class LoadPart { pack, even_bands, odd_bands, walls };
+  LoadPart load_part_ = LoadPart::pack;
+  bool step_pending_ = false;       // drifted, its loads not all done
+  std::int64_t pair_contacts_ = 0;  // of the step under way
+  std::size_t next_band_ = 0;       // of the band part under way: the bands before it are done
+  bool one_pair_kind_ = false;      // all particles of one mass, inertia and radius
   // Loads summed by the pair loop, one 32-byte record per particle.
   struct Load {
     double fx = 0, fy = 0, torque = 0, heat = 0;

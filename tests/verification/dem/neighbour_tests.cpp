@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <atomic>
 #include <cmath>
 
 #include "dem_test_util.hpp"
@@ -162,6 +163,37 @@ TEST(NeighbourSearch, HistoriesCarriedByTheListsMatchThoseKeyedByIds) {
   EXPECT_EQ(a.pair_tx, b.pair_tx);
   EXPECT_EQ(a.pair_roll, b.pair_roll);
   EXPECT_EQ(a.wall_tx, b.wall_tx);
+}
+
+// A step done in parts (DemSolver::step with a stop, as the coupled step's DEM does once the
+// gas is done): with the stop always set, every call does one part (the drift; one band of
+// cell rows per thread; the walls and the second half kick) and the steps come out the same to
+// the bit as whole ones, rebuilds included. Reference: the whole steps of DemSolver::step().
+TEST(NeighbourSearch, StepInPartsGivesTheBitsOfWholeSteps) {
+  DemSolver whole = falling_bed(2500, 0.05, 0.08);  // above the size that runs on threads
+  whole.advance(200);
+  DemSolver parts = whole;
+  const std::atomic<bool> stop{true};
+  std::int64_t calls = 0;
+  for (int step = 0; step < 300; ++step) {
+    whole.step();
+    while (!parts.step(&stop)) {
+      ASSERT_TRUE(parts.step_pending());
+      ++calls;
+    }
+    ASSERT_FALSE(parts.step_pending());
+  }
+  EXPECT_GT(calls, 300 * 4);  // the drift, and at least two bands of each parity, each alone
+  EXPECT_GT(whole.statistics().rebuilds, 2);
+  EXPECT_EQ(parts.statistics().rebuilds, whole.statistics().rebuilds);
+  EXPECT_EQ(parts.statistics().particle_contacts, whole.statistics().particle_contacts);
+  EXPECT_EQ(parts.particles().id, whole.particles().id);
+  EXPECT_EQ(parts.particles().x[0], whole.particles().x[0]);
+  EXPECT_EQ(parts.particles().x[1], whole.particles().x[1]);
+  EXPECT_EQ(parts.particles().v[0], whole.particles().v[0]);
+  EXPECT_EQ(parts.particles().omega, whole.particles().omega);
+  EXPECT_EQ(parts.particles().temperature, whole.particles().temperature);
+  EXPECT_EQ(parts.particles().force[1], whole.particles().force[1]);
 }
 
 }  // namespace
