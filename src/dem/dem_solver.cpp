@@ -52,25 +52,39 @@ constexpr std::size_t kBandRows = 2;
 constexpr int kStencil[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};
 
 // Per-particle lists in CSR form: visit(i, emit) calls emit(value) for each item of particle i,
-// in order; it is called twice (count, then fill), so the lists are built in parallel without
-// locks and come out the same whatever the thread count.
+// in order. Each thread lists a contiguous range of particles into a buffer of its own (one
+// pass over the candidates, no locks), and the buffers are joined in order: the lists come out
+// the same whatever the thread count.
 template <typename Visit>
 void fill_lists(std::size_t n, const Visit& visit, std::vector<std::uint32_t>& offsets,
-                std::vector<std::uint32_t>& values) {
-  offsets.assign(n + 1, 0);
-  const auto np = static_cast<std::ptrdiff_t>(n);
-#pragma omp parallel for schedule(static) if (np >= kThreadedMin)
-  for (std::ptrdiff_t i = 0; i < np; ++i) {
-    std::uint32_t count = 0;
-    visit(static_cast<std::size_t>(i), [&](std::uint32_t) { ++count; });
-    offsets[i + 1] = count;
-  }
-  for (std::size_t i = 0; i < n; ++i) offsets[i + 1] += offsets[i];
-  values.resize(offsets[n]);
-#pragma omp parallel for schedule(static) if (np >= kThreadedMin)
-  for (std::ptrdiff_t i = 0; i < np; ++i) {
-    std::uint32_t k = offsets[i];
-    visit(static_cast<std::size_t>(i), [&](std::uint32_t v) { values[k++] = v; });
+                std::vector<std::uint32_t>& values,
+                std::vector<std::vector<std::uint32_t>>& buffers) {
+  offsets.resize(n + 1);
+  offsets[0] = 0;
+#pragma omp parallel if (static_cast <std::ptrdiff_t>(n) >= kThreadedMin)
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+#pragma omp single
+    if (buffers.size() < nt) buffers.resize(nt);
+    std::vector<std::uint32_t>& own = buffers[t];
+    own.clear();
+    const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
+    for (std::size_t i = begin; i < end; ++i) {
+      visit(i, [&own](std::uint32_t v) { own.push_back(v); });
+      offsets[i + 1] = static_cast<std::uint32_t>(own.size());  // from the buffer's start
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      std::size_t total = 0;
+      for (std::size_t k = 0; k < nt; ++k) total += buffers[k].size();
+      values.resize(total);
+    }
+    std::size_t base = 0;
+    for (std::size_t k = 0; k < t; ++k) base += buffers[k].size();
+    for (std::size_t i = begin; i < end; ++i) offsets[i + 1] += static_cast<std::uint32_t>(base);
+    std::copy(own.begin(), own.end(), values.begin() + static_cast<std::ptrdiff_t>(base));
   }
 }
 
@@ -535,7 +549,7 @@ void DemSolver::build_neighbour_list() {
     }
   };
 
-  fill_lists(n, visit, nbr_offsets_, nbr_partner_);
+  fill_lists(n, visit, nbr_offsets_, nbr_partner_, list_buffers_);
   const std::size_t entries = nbr_partner_.size();
   for (auto* a : {&nbr_tx_, &nbr_ty_, &nbr_roll_}) a->assign(entries, 0.0);
 
@@ -571,7 +585,7 @@ void DemSolver::build_wall_candidates() {
       if (d < reach) emit(f);
     }
   };
-  fill_lists(n, visit, wall_offsets_, wall_feature_);
+  fill_lists(n, visit, wall_offsets_, wall_feature_, list_buffers_);
   for (auto* a : {&wall_tx_, &wall_ty_, &wall_roll_, &wall_heat_}) {
     a->assign(wall_feature_.size(), 0.0);
   }

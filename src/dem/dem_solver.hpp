@@ -195,6 +195,7 @@ class DemSolver {
   };
   std::vector<PairRecord> old_pairs_, old_walls_;
   std::vector<std::uint32_t> order_;
+  std::vector<std::vector<std::uint32_t>> list_buffers_;  // each thread's part of a list build
   // The lists before the rebuild, kept whole (their vectors swapped out, not copied), and the
   // particles' ids when they were built: a rebuild of the same particles carries the histories
   // over through order_, without sorting records by id (carry_histories).
