@@ -277,9 +277,7 @@ int CoupledSolver::advance_particles(int done, const std::atomic<bool>* stop) {
   int s = done;
   for (; s < settings_.dem_steps; ++s) {
     // Stopped before a step, or between two parts of one: the rest goes on after.
-    if (stop != nullptr && stop->load(std::memory_order_acquire) && !dem_->step_pending()) {
-      return s;
-    }
+    if (stop != nullptr && stop->load(std::memory_order_acquire)) return s;
     if (!dem_->step(stop)) return s;
     const std::vector<double>& q = dem_->feature_heat_rate();
     for (std::size_t f = 0; f < q.size(); ++f) feature_heat_[f] += q[f];

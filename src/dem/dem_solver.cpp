@@ -23,6 +23,21 @@ bool stop_requested(const std::atomic<bool>* stop) {
   return stop != nullptr && stop->load(std::memory_order_acquire);
 }
 
+// A body's moment of inertia about a point of its surface: I + m r^2.
+double inertia_about_surface(double inertia, double mass, double radius) {
+  return inertia + mass * radius * radius;
+}
+
+// The constants of a pair of bodies the contact law takes: m* = m1 m2 / (m1 + m2) and, with
+// rolling resistance, I_r = I1 I2 / (I1 + I2) of their inertias about the contact point (Ai et
+// al. 2011, Eq. 18).
+ContactInput pair_constants(double m1, double m2, double i1, double i2, bool rolling) {
+  ContactInput in{};
+  in.effective_mass = m1 * m2 / (m1 + m2);
+  in.rolling_inertia = rolling ? i1 * i2 / (i1 + i2) : 0.0;
+  return in;
+}
+
 template <typename F>
 double deterministic_sum(std::size_t n, F&& term) {
   const std::size_t blocks = (n + kSumBlock - 1) / kSumBlock;
@@ -292,6 +307,8 @@ void DemSolver::drift() {
       const double dy = y[i] - yr[i];
       max_d2 = std::max(max_d2, dx * dx + dy * dy);
     }
+    // The same copy as compute_loads makes, from the values in registers (a shared helper
+    // reading the arrays back cost 1-1.5% of the DEM).
     pk[i] = {x[i], y[i], vx[i], vy[i], w[i], r[i], m[i], t[i]};
     load[i] = {};
     one_kind = one_kind && m[i] == m0 && inertia[i] == inertia0 && r[i] == r0;
@@ -613,22 +630,22 @@ bool DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step,
   // What a partner contributes, packed in one cache line per particle: the pair loop reads
   // one line per partner instead of eight arrays. Loads accumulate in `load_` likewise. Made
   // by step()'s drift when it can be (packed_current_).
-  if (load_part_ == LoadPart::pack && !packed_current_) {
-    packed_.resize(p_.size());
-    load_.resize(p_.size());
-    const double m0 = n > 0 ? p_.mass[0] : 0, inertia0 = n > 0 ? p_.inertia[0] : 0;
-    const double r0 = n > 0 ? p_.radius[0] : 0;
-    bool one_kind = true;
-#pragma omp parallel for schedule(static) if (n >= kThreadedMin) reduction(&& : one_kind)
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
-      packed_[i] = {p_.x[0][i],  p_.x[1][i],   p_.v[0][i], p_.v[1][i],
-                    p_.omega[i], p_.radius[i], p_.mass[i], p_.temperature[i]};
-      load_[i] = {};
-      one_kind = one_kind && p_.mass[i] == m0 && p_.inertia[i] == inertia0 && p_.radius[i] == r0;
-    }
-    one_pair_kind_ = one_kind;
-  }
   if (load_part_ == LoadPart::pack) {
+    if (!packed_current_) {
+      packed_.resize(p_.size());
+      load_.resize(p_.size());
+      const double m0 = n > 0 ? p_.mass[0] : 0, inertia0 = n > 0 ? p_.inertia[0] : 0;
+      const double r0 = n > 0 ? p_.radius[0] : 0;
+      bool one_kind = true;
+#pragma omp parallel for schedule(static) if (n >= kThreadedMin) reduction(&& : one_kind)
+      for (std::ptrdiff_t i = 0; i < n; ++i) {
+        packed_[i] = {p_.x[0][i],  p_.x[1][i],   p_.v[0][i], p_.v[1][i],
+                      p_.omega[i], p_.radius[i], p_.mass[i], p_.temperature[i]};
+        load_[i] = {};
+        one_kind = one_kind && p_.mass[i] == m0 && p_.inertia[i] == inertia0 && p_.radius[i] == r0;
+      }
+      one_pair_kind_ = one_kind;
+    }
     load_part_ = LoadPart::even_bands;
     pair_contacts_ = 0;
   }
@@ -639,9 +656,8 @@ bool DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step,
   ContactDamping one_kind_eta{};
   if (one_pair_kind_ && n > 0) {
     const double m = p_.mass[0];
-    const double ii = rolling ? p_.inertia[0] + m * p_.radius[0] * p_.radius[0] : 0.0;
-    one_kind_pair.effective_mass = m * m / (m + m);
-    one_kind_pair.rolling_inertia = rolling ? ii * ii / (ii + ii) : 0.0;
+    const double ii = rolling ? inertia_about_surface(p_.inertia[0], m, p_.radius[0]) : 0.0;
+    one_kind_pair = pair_constants(m, m, ii, ii, rolling);
     one_kind_eta = law.damping(one_kind_pair);
   }
   const bool one_kind = one_pair_kind_;
@@ -705,13 +721,13 @@ bool DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step,
           in.relative_omega = a.omega - b.omega;
           if (!one_kind) {
             // The bodies' inertias about the contact point, needed only for rolling resistance.
-            const double ii = rolling ? p_.inertia[i] + a.mass * a.radius * a.radius : 0.0;
-            const double ij = rolling ? p_.inertia[j] + b.mass * b.radius * b.radius : 0.0;
+            const double ii =
+                rolling ? inertia_about_surface(p_.inertia[i], a.mass, a.radius) : 0.0;
+            const double ij =
+                rolling ? inertia_about_surface(p_.inertia[j], b.mass, b.radius) : 0.0;
             const std::array<double, 4> pair{a.mass, b.mass, ii, ij};
             if (pair != cached_pair) {
-              cached.effective_mass = a.mass * b.mass / (a.mass + b.mass);
-              cached.rolling_inertia =
-                  rolling ? ii * ij / (ii + ij) : 0.0;  // Ai et al. 2011, Eq. 18
+              cached = pair_constants(a.mass, b.mass, ii, ij, rolling);
               eta = law.damping(cached);
               cached_pair = pair;
             }
@@ -750,9 +766,8 @@ bool DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step,
     next_band_ = 0;
     load_part_ = parity == 0 ? LoadPart::odd_bands : LoadPart::walls;
   }
+  // Walls, gravity and the external loads, per particle; then the end of the step.
   if (progressed && stop_requested(stop)) return false;
-
-    // Walls, gravity and the external loads, per particle; then the end of the step.
 #pragma omp parallel for schedule(static) if (n >= kThreadedMin) reduction(+ : pw_contacts)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const PackedParticle& a = pk[i];
@@ -831,7 +846,7 @@ bool DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step,
             Vec2{{a.vx, a.vy}} + cross(a.omega, dist * nrm) - wall_velocity_[wall];
         in.relative_omega = a.omega;
         in.effective_mass = a.mass;
-        in.rolling_inertia = rolling ? p_.inertia[i] + a.mass * ri * ri : 0.0;
+        in.rolling_inertia = rolling ? inertia_about_surface(p_.inertia[i], a.mass, ri) : 0.0;
         in.time_step = dt;
         ContactHistory h{{{wall_tx_[k], wall_ty_[k]}}, wall_roll_[k]};
         const ContactOutput out = law(in, h);
