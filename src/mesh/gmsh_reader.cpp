@@ -479,7 +479,9 @@ Mesh load_mesh(const std::filesystem::path& file, const std::map<std::string, do
         fmt::join(names_of(parameters), ", ")));
   }
   const GmshModel model = read_in_child(src, extension == ".geo", parameters, options.verbose);
-  return build_mesh(read_model(model, src));
+  MeshInput input = read_model(model, src);
+  canonical_order(input);
+  return build_mesh(std::move(input));
 }
 
 }  // namespace ember::mesh

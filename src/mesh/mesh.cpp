@@ -105,4 +105,23 @@ WallSegments Mesh::wall_segments(std::span<const std::string> names) const {
   return walls;
 }
 
+std::int64_t mesh_fingerprint(const Mesh& mesh) {
+  std::uint64_t h = 14695981039346656037ULL;
+  const auto add = [&h](const void* data, std::size_t bytes) {
+    const auto* c = static_cast<const unsigned char*>(data);
+    for (std::size_t k = 0; k < bytes; ++k) h = (h ^ c[k]) * 1099511628211ULL;
+  };
+  const auto add_ints = [&add](const std::vector<int>& v) {
+    const auto n = static_cast<std::uint64_t>(v.size());
+    add(&n, sizeof n);
+    add(v.data(), v.size() * sizeof(int));
+  };
+  for (const Vec3& q : mesh.points) add(q.c.data(), sizeof(double) * 2);
+  for (const auto* v : {&mesh.cell_node_offsets, &mesh.cell_nodes, &mesh.face_node_offsets,
+                        &mesh.face_nodes, &mesh.owner, &mesh.neighbour}) {
+    add_ints(*v);
+  }
+  return static_cast<std::int64_t>(h);
+}
+
 }  // namespace ember::mesh

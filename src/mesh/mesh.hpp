@@ -14,6 +14,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <span>
 #include <string>
 #include <string_view>
@@ -135,5 +136,11 @@ struct Mesh {
 
   [[nodiscard]] const BoundingBox& bounding_box() const { return bounds; }
 };
+
+// A 64-bit hash (FNV-1a) of the mesh's numbering and geometry: the points' coordinates in order,
+// the cells' node lists, each face's nodes, owner and neighbour. Checkpoints store it beside the
+// gas state, which is stored by cell and by face: a resume on a mesh numbered otherwise (another
+// .geo, other parameters, an ember before canonical_order) is refused instead of mixing cells.
+[[nodiscard]] std::int64_t mesh_fingerprint(const Mesh& mesh);
 
 }  // namespace ember::mesh

@@ -108,6 +108,115 @@ void MeshInput::add_cell(std::initializer_list<int> nodes) {
   cell_node_offsets.push_back(static_cast<int>(cell_nodes.size()));
 }
 
+namespace {
+// The Morton key of (x, y) in the box [lo, hi]: 21 bits a coordinate, interleaved.
+std::uint64_t morton_key(double x, double y, const Vec2& lo, const Vec2& span) {
+  constexpr double kLevels = 2097151.0;  // 2^21 - 1
+  const auto quantise = [&](double v, int d) {
+    const double t = span[d] > 0 ? (v - lo[d]) / span[d] : 0.0;
+    return static_cast<std::uint64_t>(std::clamp(t, 0.0, 1.0) * kLevels);
+  };
+  const auto spread = [](std::uint64_t v) {  // bit k to bit 2k
+    v &= 0x1fffffULL;
+    v = (v | v << 32) & 0x1f00000000ffffULL;
+    v = (v | v << 16) & 0x1f0000ff0000ffULL;
+    v = (v | v << 8) & 0x100f00f00f00f00fULL;
+    v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+    v = (v | v << 2) & 0x1249249249249249ULL;
+    return v;
+  };
+  return spread(quantise(x, 0)) | spread(quantise(y, 1)) << 1;
+}
+
+// The permutation that sorts the items by (Morton key, y, x): order[k] is the old index of the
+// k-th item.
+std::vector<int> curve_order(const std::vector<Vec2>& at) {
+  Vec2 lo{{INFINITY, INFINITY}}, hi{{-INFINITY, -INFINITY}};
+  for (const Vec2& q : at) {
+    for (int d = 0; d < 2; ++d) {
+      lo[d] = std::min(lo[d], q[d]);
+      hi[d] = std::max(hi[d], q[d]);
+    }
+  }
+  const Vec2 span = hi - lo;
+  std::vector<std::uint64_t> key(at.size());
+  for (std::size_t i = 0; i < at.size(); ++i) key[i] = morton_key(at[i][0], at[i][1], lo, span);
+  std::vector<int> order(at.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    const auto ia = static_cast<std::size_t>(a), ib = static_cast<std::size_t>(b);
+    if (key[ia] != key[ib]) return key[ia] < key[ib];
+    if (at[ia][1] != at[ib][1]) return at[ia][1] < at[ib][1];
+    if (at[ia][0] != at[ib][0]) return at[ia][0] < at[ib][0];
+    return a < b;  // the same place: two points that coincide (build_mesh rejects such cells)
+  });
+  return order;
+}
+}  // namespace
+
+void canonical_order(MeshInput& input) {
+  const std::string src = input.source.empty() ? "mesh" : input.source;
+  const std::size_t np = input.points.size();
+  for (int v : input.cell_nodes) {
+    if (v < 0 || static_cast<std::size_t>(v) >= np) {
+      throw InputError(fmt::format("{}: a cell refers to node {}, which does not exist", src, v));
+    }
+  }
+  // Points.
+  std::vector<Vec2> at(np);
+  for (std::size_t v = 0; v < np; ++v) at[v] = {{input.points[v][0], input.points[v][1]}};
+  const std::vector<int> point_order = curve_order(at);
+  std::vector<int> new_point(np);
+  std::vector<Vec3> points(np);
+  for (std::size_t k = 0; k < np; ++k) {
+    const auto old = static_cast<std::size_t>(point_order[k]);
+    new_point[old] = static_cast<int>(k);
+    points[k] = input.points[old];
+  }
+  input.points.swap(points);
+  for (int& v : input.cell_nodes) v = new_point[static_cast<std::size_t>(v)];
+  // Patch edges (their order is the faces' order in the patch): each from its lower point, in
+  // the order of their points.
+  for (BoundaryGroup& g : input.boundary) {
+    for (auto& e : g.edges) {
+      for (int& v : e) {
+        if (v >= 0 && static_cast<std::size_t>(v) < np) v = new_point[static_cast<std::size_t>(v)];
+      }
+      if (e[1] < e[0]) std::swap(e[0], e[1]);
+    }
+    std::sort(g.edges.begin(), g.edges.end());
+  }
+  // Cells, by the mean of their nodes.
+  const std::size_t nc = input.cell_node_offsets.size() - 1;
+  std::vector<Vec2> centre(nc, Vec2{});
+  for (std::size_t c = 0; c < nc; ++c) {
+    const int begin = input.cell_node_offsets[c], end = input.cell_node_offsets[c + 1];
+    for (int k = begin; k < end; ++k) {
+      const Vec3& q = input.points[static_cast<std::size_t>(input.cell_nodes[k])];
+      centre[c] += Vec2{{q[0], q[1]}};
+    }
+    if (end > begin) centre[c] = (1.0 / (end - begin)) * centre[c];
+  }
+  const std::vector<int> cell_order = curve_order(centre);
+  std::vector<int> offsets{0}, nodes;
+  nodes.reserve(input.cell_nodes.size());
+  for (int old : cell_order) {
+    const int begin = input.cell_node_offsets[old], end = input.cell_node_offsets[old + 1];
+    // The same cycle, from its lowest point.
+    const int first = static_cast<int>(
+        std::min_element(input.cell_nodes.begin() + begin, input.cell_nodes.begin() + end) -
+        input.cell_nodes.begin());
+    const int n = end - begin;
+    for (int k = 0; k < n; ++k) {
+      const int from = begin + (first - begin + k) % n;
+      nodes.push_back(input.cell_nodes[static_cast<std::size_t>(from)]);
+    }
+    offsets.push_back(static_cast<int>(nodes.size()));
+  }
+  input.cell_node_offsets.swap(offsets);
+  input.cell_nodes.swap(nodes);
+}
+
 Mesh build_mesh(MeshInput input) {
   const std::string src = input.source.empty() ? "mesh" : input.source;
   const int n_cells = static_cast<int>(input.cell_node_offsets.size()) - 1;

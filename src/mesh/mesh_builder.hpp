@@ -30,6 +30,16 @@ struct MeshInput {
   void add_cell(std::initializer_list<int> nodes);
 };
 
+// Renumbers the points and cells of `input` in an order that depends on their coordinates only:
+// along a Morton (Z-order) curve over the bounding box, points by position and cells by the mean
+// of their nodes, ties by the coordinates; each cell's node list starts at its lowest point, and
+// each patch's edges go in the order of their points. Gmsh numbers some elements (its boundary
+// layers) in an order that follows memory addresses, which differ from process to process:
+// without this, the same .geo gave its cells in other orders, and a checkpoint's gas state,
+// stored by cell, went to other cells on resume. The curve keeps neighbours near in memory.
+// InputError (prefixed with `source`) if a cell names a missing point.
+void canonical_order(MeshInput& input);
+
 // Orients cells counter-clockwise, drops unreferenced points, builds the face addressing and the
 // geometry. InputError (prefixed with `source`) for: degenerate cells (zero area, repeated node),
 // self-intersecting or non-convex polygons, edges shared by more than two cells, overlapping

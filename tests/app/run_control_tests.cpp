@@ -245,6 +245,41 @@ TEST(RunControl, MismatchedCheckpointsAreRefused) {
   EXPECT_NE(r.output.find("nothing to resume"), std::string::npos) << r.output;
 }
 
+// The gas state of a checkpoint is stored by cell and by face, with the fingerprint of the mesh
+// it was saved on (mesh::mesh_fingerprint): a checkpoint whose fingerprint is not the case mesh's,
+// or that has none (an ember before the mesh's cells were numbered by position), is refused with
+// exit code 2, the dataset named; the one as written resumes.
+TEST(RunControl, CheckpointOfAnotherMeshNumberingIsRefused) {
+  const fs::path dir = test_folder();
+  write_bed(dir / "bed.h5", 200);
+  const fs::path c = write_case(dir, "gas", 0.0004, coupled_gas);
+  ASSERT_EQ(ember("run " + c.string() + " -o " + (dir / "a").string() + " --until 0.0002").code, 4);
+  const auto saved = io::list_checkpoints(dir / "a");
+  ASSERT_FALSE(saved.empty());
+  const io::CheckpointData ck = io::read_checkpoint(saved.back());
+  ASSERT_EQ(ck.restart.extras.integer.count("gas/mesh_fingerprint"), 1U);
+  const auto rewrite = [&](const fs::path& file, const auto& change) {
+    io::RestartExtras extras = ck.restart.extras;
+    change(extras);
+    io::write_checkpoint(file, ck.restart.particles, ck.restart.info, extras, ck.state);
+    return ember("run " + c.string() + " --restart " + file.string() + " -o " +
+                 (dir / file.stem()).string());
+  };
+  Result r = rewrite(dir / "other.h5",
+                     [](io::RestartExtras& e) { e.integer["gas/mesh_fingerprint"][0] ^= 1; });
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("other.h5: dataset /gas/mesh_fingerprint is"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("saved on another mesh"), std::string::npos) << r.output;
+  r = rewrite(dir / "old.h5",
+              [](io::RestartExtras& e) { e.integer.erase("gas/mesh_fingerprint"); });
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("old.h5: dataset /gas/mesh_fingerprint is missing"), std::string::npos)
+      << r.output;
+  r = rewrite(dir / "same.h5", [](io::RestartExtras&) {});
+  EXPECT_EQ(r.code, 0) << r.output;
+}
+
 // A long run on a small bed, for the requests from outside.
 fs::path long_case(const fs::path& dir) {
   write_bed(dir / "bed.h5", 300);

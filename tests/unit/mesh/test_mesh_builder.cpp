@@ -2,6 +2,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <numeric>
+#include <random>
+
 #include "core/error.hpp"
 #include "mesh/mesh_builder.hpp"
 #include "mesh_checks.hpp"
@@ -210,6 +214,110 @@ TEST(BuildMesh, EdgeSharedByThreeCellsIsAnError) {
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("shared by 3 cells"));
+  }
+}
+
+// A 6 x 4 grid of unit squares, the odd ones split into two triangles, with its four sides
+// as patches: points and cells in row order.
+MeshInput mixed_grid() {
+  MeshInput input;
+  input.source = "grid.msh";
+  const int nx = 6, ny = 4;
+  const auto id = [&](int i, int j) { return j * (nx + 1) + i; };
+  for (int j = 0; j <= ny; ++j) {
+    for (int i = 0; i <= nx; ++i) input.points.push_back(Vec3{{0.1 * i, 0.1 * j, 0}});
+  }
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      if ((i + j) % 2 == 0) {
+        input.add_cell({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+      } else {
+        input.add_cell({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+        input.add_cell({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+      }
+    }
+  }
+  BoundaryGroup bottom{"bottom", {}}, right{"right", {}}, top{"top", {}}, left{"left", {}};
+  for (int i = 0; i < nx; ++i) {
+    bottom.edges.push_back({id(i, 0), id(i + 1, 0)});
+    top.edges.push_back({id(i, ny), id(i + 1, ny)});
+  }
+  for (int j = 0; j < ny; ++j) {
+    right.edges.push_back({id(nx, j), id(nx, j + 1)});
+    left.edges.push_back({id(0, j), id(0, j + 1)});
+  }
+  input.boundary = {bottom, right, top, left};
+  return input;
+}
+
+// The same cells, points and patch edges in other orders, each cell's node cycle from another
+// node and some edges reversed: what Gmsh may give for one .geo in two processes (its boundary
+// layers follow memory addresses).
+MeshInput shuffled(const MeshInput& in, unsigned seed) {
+  std::mt19937 random(seed);
+  MeshInput out;
+  out.source = in.source;
+  std::vector<int> point_order(in.points.size());
+  std::iota(point_order.begin(), point_order.end(), 0);
+  std::shuffle(point_order.begin(), point_order.end(), random);
+  std::vector<int> new_index(in.points.size());
+  for (std::size_t k = 0; k < point_order.size(); ++k) {
+    new_index[static_cast<std::size_t>(point_order[k])] = static_cast<int>(k);
+    out.points.push_back(in.points[static_cast<std::size_t>(point_order[k])]);
+  }
+  std::vector<int> cells(in.cell_node_offsets.size() - 1);
+  std::iota(cells.begin(), cells.end(), 0);
+  std::shuffle(cells.begin(), cells.end(), random);
+  for (int c : cells) {
+    const int begin = in.cell_node_offsets[c], n = in.cell_node_offsets[c + 1] - begin;
+    const int start = static_cast<int>(random() % static_cast<unsigned>(n));
+    for (int k = 0; k < n; ++k) {
+      out.cell_nodes.push_back(
+          new_index[static_cast<std::size_t>(in.cell_nodes[begin + (start + k) % n])]);
+    }
+    out.cell_node_offsets.push_back(static_cast<int>(out.cell_nodes.size()));
+  }
+  out.boundary = in.boundary;
+  for (BoundaryGroup& g : out.boundary) {
+    for (auto& e : g.edges) {
+      for (int& v : e) v = new_index[static_cast<std::size_t>(v)];
+      if (random() % 2 == 0) std::swap(e[0], e[1]);
+    }
+    std::shuffle(g.edges.begin(), g.edges.end(), random);
+  }
+  return out;
+}
+
+// canonical_order numbers points and cells by position only: the grid and three shuffles of it
+// give the same mesh, array for array, and the same fingerprint; without it the shuffles differ.
+TEST(CanonicalOrder, TheSameMeshFromAnyInputOrder) {
+  MeshInput reference = mixed_grid();
+  canonical_order(reference);
+  const Mesh a = build_mesh(reference);
+  expect_consistent_addressing(a);
+  expect_closed_cells(a);
+  for (unsigned seed : {1U, 2U, 3U}) {
+    const MeshInput input = shuffled(mixed_grid(), seed);
+    EXPECT_NE(mesh_fingerprint(build_mesh(input)), mesh_fingerprint(a)) << seed;
+    MeshInput ordered = input;
+    canonical_order(ordered);
+    const Mesh b = build_mesh(ordered);
+    EXPECT_EQ(mesh_fingerprint(b), mesh_fingerprint(a)) << seed;
+    EXPECT_EQ(b.cell_nodes, a.cell_nodes) << seed;
+    EXPECT_EQ(b.face_nodes, a.face_nodes) << seed;
+    EXPECT_EQ(b.owner, a.owner) << seed;
+    EXPECT_EQ(b.neighbour, a.neighbour) << seed;
+    ASSERT_EQ(b.points.size(), a.points.size());
+    for (std::size_t v = 0; v < a.points.size(); ++v) {
+      EXPECT_EQ(b.points[v][0], a.points[v][0]);
+      EXPECT_EQ(b.points[v][1], a.points[v][1]);
+    }
+    ASSERT_EQ(b.patches.size(), a.patches.size());
+    for (std::size_t k = 0; k < a.patches.size(); ++k) {
+      EXPECT_EQ(b.patches[k].name, a.patches[k].name);
+      EXPECT_EQ(b.patches[k].start, a.patches[k].start);
+      EXPECT_EQ(b.patches[k].size, a.patches[k].size);
+    }
   }
 }
 
