@@ -53,7 +53,7 @@ TEST(QuickCase, ResumedRunIsBitIdentical) {
             passive);
   ASSERT_EQ(half.code, 4) << half.output;
   const Result rest =
-      ember("resume " + (dir / "split").string() + " --until 0.1" + one_thread, passive);
+      ember("resume " + (dir / "split").string() + " --until 0.1 --threads 2", passive);
   ASSERT_EQ(rest.code, 4) << rest.output;
 
   const auto a = io::list_checkpoints(dir / "full");

@@ -618,5 +618,62 @@ TEST(CoupledThreads, SameBitsOnOneTwoAndThreeThreads) {
   }
 }
 
+// The box above holds too few particles for the threaded paths (the DEM's loops and the void
+// fraction's blocks start at 2,048 items): a bed of 2,975 beads blown by gas at 1.2 m/s from a
+// hexagonal packing, with a hot wall, over 40 gas steps (400 DEM steps, with rebuilds) gives the
+// same bits on 1 and 2 threads: the DEM in parts beside the gas, and step 1 on either thread.
+TEST(CoupledThreads, SameBitsOnOneAndTwoThreadsInABedOfThousands) {
+  const auto run = [](int threads) {
+    const int saved = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    const mesh::Mesh mesh = mesh::make_rectangle_mesh(12, 18, 0.06, 0.09);
+    std::vector<dem::WallProperties> walls;
+    for (const std::string& name : mesh.patch_names()) {
+      dem::WallProperties w{name};
+      if (name == "left") {
+        w.adiabatic = false;
+        w.temperature = 373;
+      }
+      walls.push_back(w);
+    }
+    dem::ParticleStore2 p;
+    add_hexagonal_bed(p, 60, 50, 0.5 * kD);
+    const Vec2 gravity{{0, -kG}};
+    dem::DemSolver dem(dem_settings(2e-5, gravity, 1.25e-3, 0.25e-3), contact_law(1e3),
+                       dem::walls_from_mesh(mesh, walls), std::move(p));
+    GasPhase gas = make_gas({{"bottom", "inlet", 1.2, 273},
+                             {"right", "wall"},
+                             {"top", "outlet"},
+                             {"left", "wall", 0, 373}},
+                            273);
+    CouplingSettings settings = coupling_settings(gravity);
+    settings.void_fraction.smoothing_width = 2e-3;
+    CoupledSolver s(mesh, dem, gas, settings);
+    for (int k = 0; k < 100; ++k) s.step();
+    omp_set_num_threads(saved);
+    std::vector<double> state;
+    const auto& q = s.dem().particles();
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      state.insert(state.end(),
+                   {q.x[0][i], q.x[1][i], q.v[0][i], q.v[1][i], q.omega[i], q.temperature[i]});
+    }
+    for (const Vec3& u : s.flow().velocity()) state.insert(state.end(), {u[0], u[1]});
+    state.insert(state.end(), s.gas_temperature().begin(), s.gas_temperature().end());
+    std::cout << threads << " threads: " << s.dem().statistics().rebuilds << " rebuilds, "
+              << s.dem().statistics().particle_contacts << " contacts\n";
+    return state;
+  };
+  const std::vector<double> one = run(1), two = run(2);
+  ASSERT_EQ(one.size(), two.size());
+  std::size_t differences = 0, first = one.size();
+  for (std::size_t k = 0; k < one.size(); ++k) {
+    if (one[k] != two[k]) {
+      ++differences;
+      first = std::min(first, k);
+    }
+  }
+  EXPECT_EQ(differences, 0U) << "first at " << first;
+}
+
 }  // namespace
 }  // namespace ember::coupling
