@@ -66,10 +66,34 @@ constexpr std::size_t kBandRows = 2;
 // neighbours, so that each pair is listed once.
 constexpr int kStencil[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};
 
-// Per-particle lists in CSR form: visit(i, emit) calls emit(value) for each item of particle i,
-// in order. Each thread lists a contiguous range of particles into a buffer of its own (one
-// pass over the candidates, no locks), and the buffers are joined in order: the lists come out
-// the same whatever the thread count.
+// A thread's list under construction. The visitor reserves room for a run of candidates, then
+// writes each one and keeps it only if it passes: no branch on the test, which goes either way
+// at random for a particle's neighbours (a mispredicted branch per candidate was a third of the
+// list build).
+class ListWriter {
+ public:
+  explicit ListWriter(std::vector<std::uint32_t>& buffer) : buffer_(buffer) {}
+  void reserve(std::size_t more) {
+    if (size_ + more > buffer_.size()) buffer_.resize(std::max(2 * buffer_.size(), size_ + more));
+    data_ = buffer_.data();
+  }
+  // After reserve(): room for this candidate is there.
+  void keep_if(bool keep, std::uint32_t value) {
+    data_[size_] = value;
+    size_ += keep ? 1 : 0;
+  }
+  [[nodiscard]] std::size_t size() const { return size_; }
+
+ private:
+  std::vector<std::uint32_t>& buffer_;
+  std::uint32_t* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+// Per-particle lists in CSR form: visit(i, out) writes the items of particle i to the
+// ListWriter `out`, in order. Each thread lists a contiguous range of particles into a buffer
+// of its own (one pass over the candidates, no locks), and the buffers are joined in order: the
+// lists come out the same whatever the thread count.
 template <typename Visit>
 void fill_lists(std::size_t n, const Visit& visit, std::vector<std::uint32_t>& offsets,
                 std::vector<std::uint32_t>& values,
@@ -83,12 +107,13 @@ void fill_lists(std::size_t n, const Visit& visit, std::vector<std::uint32_t>& o
 #pragma omp single
     if (buffers.size() < nt) buffers.resize(nt);
     std::vector<std::uint32_t>& own = buffers[t];
-    own.clear();
+    ListWriter out(own);
     const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
     for (std::size_t i = begin; i < end; ++i) {
-      visit(i, [&own](std::uint32_t v) { own.push_back(v); });
-      offsets[i + 1] = static_cast<std::uint32_t>(own.size());  // from the buffer's start
+      visit(i, out);
+      offsets[i + 1] = static_cast<std::uint32_t>(out.size());  // from the buffer's start
     }
+    own.resize(out.size());
 #pragma omp barrier
 #pragma omp single
     {
@@ -544,16 +569,18 @@ void DemSolver::build_neighbour_list() {
   const double* y = p_.x[1].data();
   const double* r = p_.radius.data();
 
-  auto visit = [&](std::size_t i, auto&& emit) {
+  auto visit = [&](std::size_t i, ListWriter& out) {
     const std::uint32_t c = particle_cell_[i];
     const int cx = static_cast<int>(c % static_cast<std::uint32_t>(nx_));
     const int cy = static_cast<int>(c / static_cast<std::uint32_t>(nx_));
+    const double xi = x[i], yi = y[i], ri = r[i];
     auto scan = [&](std::uint32_t begin, std::uint32_t end) {
+      out.reserve(end - begin);
       for (std::uint32_t j = begin; j < end; ++j) {
-        const double dx = x[j] - x[i];
-        const double dy = y[j] - y[i];
-        const double cut = r[i] + r[j] + skin;
-        if (dx * dx + dy * dy < cut * cut) emit(j);
+        const double dx = x[j] - xi;
+        const double dy = y[j] - yi;
+        const double cut = ri + r[j] + skin;
+        out.keep_if(dx * dx + dy * dy < cut * cut, j);
       }
     };
     scan(static_cast<std::uint32_t>(i) + 1, cell_start_[c + 1]);
@@ -585,10 +612,11 @@ void DemSolver::build_neighbour_list() {
 void DemSolver::build_wall_candidates() {
   const std::size_t n = p_.size();
   const auto ns = static_cast<std::uint32_t>(walls_.segments.size());
-  auto visit = [&](std::size_t i, auto&& emit) {
+  auto visit = [&](std::size_t i, ListWriter& out) {
     const Vec2 pos = p_.position(i);
     const double reach = p_.radius[i] + settings_.skin;
     const std::uint32_t c = particle_cell_[i];
+    out.reserve(wall_cell_offsets_[c + 1] - wall_cell_offsets_[c]);
     for (std::uint32_t k = wall_cell_offsets_[c]; k < wall_cell_offsets_[c + 1]; ++k) {
       const std::uint32_t f = wall_cell_features_[k];
       const Vec2 shift = wall_shift_[walls_.feature_wall(f)];
@@ -599,7 +627,7 @@ void DemSolver::build_wall_candidates() {
       } else {
         d = norm(walls_.vertices[f - ns] + shift - pos);
       }
-      if (d < reach) emit(f);
+      out.keep_if(d < reach, f);
     }
   };
   fill_lists(n, visit, wall_offsets_, wall_feature_, list_buffers_);
