@@ -34,6 +34,10 @@ contact:
   rolling_friction: 5.0e-5
 dem:
   time_step: 5.0e-6
+  # Verlet skin 0.5 d (the default is 0.25 d): in the bubbling bed some beads move at 1.7 m/s,
+  # and with 0.125 mm the lists were rebuilt every 7 steps; with 0.25 mm every 14, and the
+  # coupled step took 7% less (docs/results.md, "Cost", session 11)
+  skin: 2.5e-4
 fill:
   count: 68400
   region: {min: [0.0005, 0.0005], max: [0.1495, 0.35]}
