@@ -162,7 +162,14 @@ void canonical_order(MeshInput& input) {
       throw InputError(fmt::format("{}: a cell refers to node {}, which does not exist", src, v));
     }
   }
-  // Points.
+  // Points (finite: the order below compares coordinates).
+  for (std::size_t v = 0; v < np; ++v) {
+    const Vec3& q = input.points[v];
+    if (!std::isfinite(q[0]) || !std::isfinite(q[1])) {
+      throw InputError(fmt::format("{}: node {} is at ({}, {}); coordinates must be finite", src, v,
+                                   q[0], q[1]));
+    }
+  }
   std::vector<Vec2> at(np);
   for (std::size_t v = 0; v < np; ++v) at[v] = {{input.points[v][0], input.points[v][1]}};
   const std::vector<int> point_order = curve_order(at);

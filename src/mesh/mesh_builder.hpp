@@ -37,7 +37,7 @@ struct MeshInput {
 // layers) in an order that follows memory addresses, which differ from process to process:
 // without this, the same .geo gave its cells in other orders, and a checkpoint's gas state,
 // stored by cell, went to other cells on resume. The curve keeps neighbours near in memory.
-// InputError (prefixed with `source`) if a cell names a missing point.
+// InputError (prefixed with `source`) if a cell names a missing point or a point is not finite.
 void canonical_order(MeshInput& input);
 
 // Orients cells counter-clockwise, drops unreferenced points, builds the face addressing and the

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <random>
 
@@ -318,6 +319,18 @@ TEST(CanonicalOrder, TheSameMeshFromAnyInputOrder) {
       EXPECT_EQ(b.patches[k].start, a.patches[k].start);
       EXPECT_EQ(b.patches[k].size, a.patches[k].size);
     }
+  }
+}
+
+// A node that is not finite (a damaged file) cannot be ordered: an InputError names it.
+TEST(CanonicalOrder, NonFiniteNodeIsAnError) {
+  MeshInput input = two_triangles();
+  input.points[2][1] = std::nan("");
+  try {
+    canonical_order(input);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("two.msh: node 2 is at (1, nan); coordinates must be finite"));
   }
 }
 
