@@ -40,6 +40,7 @@ std::string probes_header() {
 GasRun::GasRun(const CaseSetup& setup, dem::DemSolver& dem, const fs::path& output,
                double run_start_time, const io::RestartExtras* resume_from, double time)
     : setup_(setup),
+      mesh_fingerprint_(mesh::mesh_fingerprint(setup.mesh)),
       output_(output),
       run_start_time_(run_start_time),
       solver_(setup.mesh, dem, *setup.gas, setup.coupling),
@@ -76,20 +77,19 @@ GasRun::GasRun(const CaseSetup& setup, dem::DemSolver& dem, const fs::path& outp
   if (resume_from) {
     const io::RestartExtras& e = *resume_from;
     // The gas state is stored by cell and by face: only the mesh it was saved on can take it.
-    const std::int64_t fingerprint = mesh::mesh_fingerprint(setup.mesh);
-    if (!e.integer.contains("gas/mesh_fingerprint")) {
-      throw InputError(
-          "dataset /gas/mesh_fingerprint is missing: the checkpoint was written by an ember that "
-          "numbered a Gmsh mesh's cells in an order that could change from run to run, so its gas "
-          "state cannot be matched to the cells; start the run again (from its packed bed, "
-          "restart.read)");
-    }
-    if (const std::int64_t saved = integer_of(e, "gas/mesh_fingerprint"); saved != fingerprint) {
+    const std::int64_t saved =
+        e.integer_values("gas/mesh_fingerprint", "",
+                         ": the checkpoint was written by an ember that numbered a Gmsh mesh's "
+                         "cells in an order that could change from run to run, so its gas state "
+                         "cannot be matched to the cells; start the run again (from its packed "
+                         "bed, restart.read)",
+                         1)[0];
+    if (saved != mesh_fingerprint_) {
       throw InputError(fmt::format(
           "dataset /gas/mesh_fingerprint is {:#x}, the case's mesh is {:#x}: the gas state was "
           "saved on another mesh (the mesh file or its parameters changed); resume with the "
           "case it was written with",
-          static_cast<std::uint64_t>(saved), static_cast<std::uint64_t>(fingerprint)));
+          static_cast<std::uint64_t>(saved), static_cast<std::uint64_t>(mesh_fingerprint_)));
     }
     coupling::GasState g;
     g.ux = real_of(e, "gas/ux");
@@ -162,7 +162,7 @@ void GasRun::save(io::RestartExtras& e) const {
   e.real["gas/k"] = g.k;
   e.real["gas/epsilon"] = g.epsilon;
   e.real["gas/temperature"] = g.temperature;
-  e.integer["gas/mesh_fingerprint"] = {mesh::mesh_fingerprint(setup_.mesh)};
+  e.integer["gas/mesh_fingerprint"] = {mesh_fingerprint_};
   e.integer["gas/snapshot_count"] = {snapshots_.count()};
   e.real["gas/next_snapshot_time"] = {snapshots_.next()};
   if (tube_) {

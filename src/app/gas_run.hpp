@@ -4,6 +4,7 @@
 // (tube_profile.csv) and the tube figures for summary.json; and its share of a checkpoint.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -46,6 +47,8 @@ class GasRun {
   void sample();
 
   const CaseSetup& setup_;
+  // mesh::mesh_fingerprint of the case's mesh: stored with the gas state, checked on resume.
+  std::int64_t mesh_fingerprint_;
   std::filesystem::path output_;
   double run_start_time_;
   coupling::CoupledSolver solver_;

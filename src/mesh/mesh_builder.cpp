@@ -109,6 +109,15 @@ void MeshInput::add_cell(std::initializer_list<int> nodes) {
 }
 
 namespace {
+// Every node a cell names exists (canonical_order and build_mesh index points by them).
+void check_cell_nodes(const MeshInput& input, const std::string& src) {
+  for (int v : input.cell_nodes) {
+    if (v < 0 || static_cast<std::size_t>(v) >= input.points.size()) {
+      throw InputError(fmt::format("{}: a cell refers to node {}, which does not exist", src, v));
+    }
+  }
+}
+
 // The Morton key of (x, y) in the box [lo, hi]: 21 bits a coordinate, interleaved.
 std::uint64_t morton_key(double x, double y, const Vec2& lo, const Vec2& span) {
   constexpr double kLevels = 2097151.0;  // 2^21 - 1
@@ -157,11 +166,7 @@ std::vector<int> curve_order(const std::vector<Vec2>& at) {
 void canonical_order(MeshInput& input) {
   const std::string src = input.source.empty() ? "mesh" : input.source;
   const std::size_t np = input.points.size();
-  for (int v : input.cell_nodes) {
-    if (v < 0 || static_cast<std::size_t>(v) >= np) {
-      throw InputError(fmt::format("{}: a cell refers to node {}, which does not exist", src, v));
-    }
-  }
+  check_cell_nodes(input, src);
   // Points (finite: the order below compares coordinates).
   for (std::size_t v = 0; v < np; ++v) {
     const Vec3& q = input.points[v];
@@ -229,11 +234,7 @@ Mesh build_mesh(MeshInput input) {
   const int n_cells = static_cast<int>(input.cell_node_offsets.size()) - 1;
   if (n_cells <= 0) throw InputError(fmt::format("{}: the mesh has no cells", src));
   const int n_input_points = static_cast<int>(input.points.size());
-  for (int v : input.cell_nodes) {
-    if (v < 0 || v >= n_input_points) {
-      throw InputError(fmt::format("{}: a cell refers to node {}, which does not exist", src, v));
-    }
-  }
+  check_cell_nodes(input, src);
   for (int c = 0; c < n_cells; ++c) {
     const int begin = input.cell_node_offsets[c];
     const int end = input.cell_node_offsets[c + 1];
