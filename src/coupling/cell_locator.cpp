@@ -87,22 +87,12 @@ bool CellLocator::strictly_inside(int cell, const Vec2& p) const {
   return true;
 }
 
-double CellLocator::distance_to_edges(int cell, const Vec2& p) const {
-  const auto c = static_cast<std::size_t>(cell);
-  double nearest = std::numeric_limits<double>::max();
-  for (std::uint32_t k = edge_offsets_[c]; k < edge_offsets_[c + 1]; ++k) {
-    nearest = std::min(nearest, signed_distance(edges_[k], p));
-  }
-  return nearest;
-}
-
-int CellLocator::walk(int from, const Vec2& p) const {
+int CellLocator::walk(int from, const Vec2& p, int max_steps) const {
   // Each step crosses the face that p is farthest outside of: in a mesh of convex cells the walk
   // heads for p, and a few steps cross the thin cells of a wall layer (0.125 mm against a
-  // particle's 0.5 mm radius). Capped, since a walk on a mesh of convex cells can circle.
-  constexpr int kMaxSteps = 16;
+  // particle's 0.5 mm radius).
   int cell = from;
-  for (int step = 0; step < kMaxSteps; ++step) {
+  for (int step = 0; step < max_steps; ++step) {
     const auto c = static_cast<std::size_t>(cell);
     double farthest = 0;
     int across = -1;
@@ -123,6 +113,39 @@ int CellLocator::walk(int from, const Vec2& p) const {
 int CellLocator::locate_near(int near, const Vec2& p) const {
   const int cell = walk(near, p);
   return cell >= 0 ? cell : locate(p);
+}
+
+CellLocator::NearFaces CellLocator::near_faces(int cell, const Vec2& centre, double reach) const {
+  NearFaces near;
+  const auto c = static_cast<std::size_t>(cell);
+  for (std::uint32_t k = edge_offsets_[c]; k < edge_offsets_[c + 1]; ++k) {
+    if (!(signed_distance(edges_[k], centre) < reach)) continue;
+    if (near.count == kMaxNearFaces) {
+      near.all_listed = false;
+      continue;
+    }
+    near.edge[static_cast<std::size_t>(near.count++)] = k;
+  }
+  if (!near.all_listed) near.count = kMaxNearFaces + 1;
+  return near;
+}
+
+int CellLocator::locate_near(int cell, const NearFaces& near, const Vec2& p) const {
+  if (!near.all_listed) return locate_near(cell, p);
+  // walk()'s first step on the listed faces only, in the same order (the same ties).
+  double farthest = 0;
+  int across = -1;
+  for (int i = 0; i < near.count; ++i) {
+    const Edge& e = edges_[near.edge[static_cast<std::size_t>(i)]];
+    const double d = signed_distance(e, p);
+    if (d < farthest) {
+      farthest = d;
+      across = e.neighbour;
+    }
+  }
+  if (farthest == 0) return cell;
+  const int found = across < 0 ? -1 : walk(across, p, kMaxWalkSteps - 1);
+  return found >= 0 ? found : locate(p);
 }
 
 int CellLocator::locate_from(int hint, const Vec2& p) const {

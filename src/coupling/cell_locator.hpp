@@ -6,6 +6,7 @@
 // or overlaps (a point on a face is in both, and locate() takes the one listed first).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -28,6 +29,21 @@ class CellLocator {
   // same answer as locate() but for points on a face (either of its cells).
   [[nodiscard]] int locate_near(int near, const Vec2& p) const;
 
+  // The faces of a cell whose lines pass within `reach` of a point, in the cell's own order: the
+  // only ones a point within `reach` of it can be outside of. None: a circle of radius `reach`
+  // lies in the cell (distance_to_edges() >= reach).
+  static constexpr int kMaxNearFaces = 8;
+  struct NearFaces {
+    std::array<std::uint32_t, kMaxNearFaces> edge{};
+    int count = 0;
+    bool all_listed = true;  // false: more than kMaxNearFaces, none of them listed
+  };
+  [[nodiscard]] NearFaces near_faces(int cell, const Vec2& centre, double reach) const;
+  // locate_near(cell, p) for a point p within `reach` of `centre`, with near = near_faces(cell,
+  // centre, reach): the walk's first step looks only at those faces (p is inside the others,
+  // by the gap of at least reach - |p - centre|), so the answer is locate_near()'s.
+  [[nodiscard]] int locate_near(int cell, const NearFaces& near, const Vec2& p) const;
+
   // locate(p), looked for first by walking from cell `hint` (a particle's cell of the last gas
   // step: it moves less than a cell or two in one). A cell that holds p strictly inside is the only
   // one that holds it, so the answer is always locate()'s; only a miss, or a point on a face,
@@ -36,9 +52,6 @@ class CellLocator {
 
   // Whether cell `cell` holds p (the exact test of locate()).
   [[nodiscard]] bool contains(int cell, const Vec2& p) const { return inside(cell, p); }
-  // The distance from p to the nearest edge line of convex cell `cell`: positive inside, so a
-  // circle of radius r about p lies in the cell when it is at least r.
-  [[nodiscard]] double distance_to_edges(int cell, const Vec2& p) const;
 
   // Average number of CFD cells listed per grid cell (a measure of the search cost).
   [[nodiscard]] double mean_candidates() const;
@@ -47,7 +60,9 @@ class CellLocator {
   [[nodiscard]] bool inside(int cell, const Vec2& p) const;
   // The cell reached from `from` by stepping across the face p is farthest outside of, until p
   // is on the inner side of every face; -1 when the walk leaves the mesh or takes too long.
-  [[nodiscard]] int walk(int from, const Vec2& p) const;
+  [[nodiscard]] int walk(int from, const Vec2& p, int max_steps = kMaxWalkSteps) const;
+  // Capped, since a walk on a mesh of convex cells can circle.
+  static constexpr int kMaxWalkSteps = 16;
   [[nodiscard]] bool strictly_inside(int cell, const Vec2& p) const;
 
   // A face of a cell as the line n . x = offset, n the unit normal into the cell, and the cell

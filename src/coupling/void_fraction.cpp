@@ -35,9 +35,13 @@ void VoidFraction::shares_of(const dem::ParticleStore2& p, std::size_t i, Chunk&
   const int home = locator_.locate_from(p.cell_hint[i], centre);
   p.cell_hint[i] = home;
   const std::size_t first = out.cells.size();
+  const double r = p.radius[i];
+  // The faces of its cell a sample point can be outside of: those within r of the centre.
+  const CellLocator::NearFaces near =
+      home < 0 ? CellLocator::NearFaces{} : locator_.near_faces(home, centre, r);
   if (home < 0) {
     ++out.outside;
-  } else if (const double r = p.radius[i]; locator_.distance_to_edges(home, centre) >= r) {
+  } else if (near.count == 0) {
     // Wholly inside its cell (the common case in cells larger than a particle): every sample
     // point is there, no need to locate them.
     out.cells.push_back(home);
@@ -45,7 +49,7 @@ void VoidFraction::shares_of(const dem::ParticleStore2& p, std::size_t i, Chunk&
   } else {
     const double weight = 1.0 / static_cast<double>(samples_.size());
     for (const Vec2& s : samples_) {
-      int cell = locator_.locate_near(home, centre + r * s);
+      int cell = locator_.locate_near(home, near, centre + r * s);
       if (cell < 0) cell = home;  // pressed into a wall: counts where its centre is
       std::size_t k = first;
       while (k < out.cells.size() && out.cells[k] != cell) ++k;

@@ -7,9 +7,21 @@
 
 #include "coupling/cell_locator.hpp"
 #include "mesh/gmsh_reader.hpp"
+#include "mesh/mesh_builder.hpp"
 
 namespace ember::coupling {
 namespace {
+
+// The cases' mesh (cases/paper/case1.yaml): a 2 mm layer of 0.125 x 0.5 mm quadrangles on the
+// tube, thinner than a particle's radius.
+mesh::Mesh cases_mesh() {
+  return mesh::load_mesh(std::filesystem::path(EMBER_SOURCE_DIR) / "cases/paper/bed_with_tube.geo",
+                         {{"tube_y", 0.08},
+                          {"tube_cell_size", 0.000125},
+                          {"tube_layer_thickness", 0.002},
+                          {"tube_face_size", 0.0005},
+                          {"freeboard_cell_size", 0.012}});
+}
 
 // Brute force over every cell with the area test (sum of the sub-triangle areas) is the
 // reference: the grid search must give the same cell for every point inside the bed, and -1
@@ -126,13 +138,7 @@ TEST(CellLocator, SearchFromAHintGivesTheGridsCell) {
 // lie several cells away: the walk of locate_near and locate_from must still give locate()'s
 // cell (reference: locate(), checked against brute force above).
 TEST(CellLocator, WalkThroughTheTubesWallLayerGivesTheGridsCell) {
-  const auto mesh =
-      mesh::load_mesh(std::filesystem::path(EMBER_SOURCE_DIR) / "cases/paper/bed_with_tube.geo",
-                      {{"tube_y", 0.08},
-                       {"tube_cell_size", 0.000125},
-                       {"tube_layer_thickness", 0.002},
-                       {"tube_face_size", 0.0005},
-                       {"freeboard_cell_size", 0.012}});
+  const auto mesh = cases_mesh();
   const CellLocator locator(mesh, 1.25e-3);
   std::mt19937_64 rng(23);
   std::uniform_real_distribution<double> angle(0.0, 2.0 * std::numbers::pi), gap(0.0, 1.5e-3);
@@ -162,6 +168,73 @@ TEST(CellLocator, WalkThroughTheTubesWallLayerGivesTheGridsCell) {
   }
   EXPECT_GT(tested, 3000);
   EXPECT_GT(crossed, 1000);  // most points lie two or more cells away from the centre's
+}
+
+// The void fraction's search with the faces near the particle listed once (near_faces) gives
+// the cell of the full walk (locate_near(home, p)) for every point within the radius, in the
+// tube's wall layer where a particle spans several cells; no face listed means the disk lies in
+// the cell. Reference: locate_near(home, p), checked against the grid above.
+TEST(CellLocator, NearFacesGiveTheFullWalksCell) {
+  const auto mesh = cases_mesh();
+  const CellLocator locator(mesh, 1.25e-3);
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> angle(0.0, 2.0 * std::numbers::pi), gap(0.0, 0.04);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double r = 5e-4;
+  int straddling = 0, whole = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const double a = angle(rng), rho = 0.0205 + gap(rng);
+    const Vec2 centre{{0.075 + rho * std::cos(a), 0.08 + rho * std::sin(a)}};
+    const int home = locator.locate(centre);
+    ASSERT_GE(home, 0);
+    const CellLocator::NearFaces near = locator.near_faces(home, centre, r);
+    (near.count == 0 ? whole : straddling) += 1;
+    for (int j = 0; j < 16; ++j) {
+      // Uniform in the disk, up to 0.999 r (the sample points' largest radius is below r).
+      const double t = angle(rng), s = 0.999 * r * std::sqrt(unit(rng));
+      const Vec2 p{{centre[0] + s * std::cos(t), centre[1] + s * std::sin(t)}};
+      const int expected = locator.locate_near(home, p);
+      ASSERT_EQ(locator.locate_near(home, near, p), expected) << p[0] << " " << p[1];
+      if (near.count == 0) {
+        ASSERT_EQ(expected, home);
+      }
+    }
+  }
+  EXPECT_GT(straddling, 500);  // the layer's thin cells and the small ones around it
+  EXPECT_GT(whole, 200);
+}
+
+// A cell with more near faces than NearFaces holds (a 12-sided polygon, a disk reaching all its
+// faces) falls back to the full walk: the same cells.
+TEST(CellLocator, NearFacesOfAManySidedCellFallBackToTheFullWalk) {
+  mesh::MeshInput in;
+  const int sides = 12;
+  mesh::BoundaryGroup wall{"wall", {}};
+  for (int k = 0; k < sides; ++k) {
+    const double a = 2.0 * std::numbers::pi * k / sides;
+    in.points.push_back({{std::cos(a), std::sin(a), 0.0}});
+    wall.edges.push_back({k, (k + 1) % sides});
+  }
+  in.cell_nodes.resize(sides);
+  for (int k = 0; k < sides; ++k) in.cell_nodes[static_cast<std::size_t>(k)] = k;
+  in.cell_node_offsets = {0, sides};
+  in.boundary.push_back(wall);
+  const mesh::Mesh mesh = mesh::build_mesh(in);
+  const CellLocator locator(mesh, 0.5);
+  const CellLocator::NearFaces near = locator.near_faces(0, {{0.0, 0.0}}, 1.0);
+  EXPECT_FALSE(near.all_listed);
+  EXPECT_GT(near.count, 0);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-0.999, 0.999);
+  int outside = 0;
+  for (int k = 0; k < 500; ++k) {
+    const Vec2 p{{u(rng), u(rng)}};
+    if (p[0] * p[0] + p[1] * p[1] >= 0.998) continue;
+    const int expected = locator.locate_near(0, p);
+    ASSERT_EQ(locator.locate_near(0, near, p), expected);
+    outside += expected < 0;
+  }
+  EXPECT_GT(outside, 0);  // some points lie beyond the faces (the polygon is inside the circle)
 }
 
 }  // namespace
