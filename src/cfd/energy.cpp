@@ -85,6 +85,7 @@ double EnergySolver::iterate(const FlowSolver& flow, const TurbulenceModel* turb
   terms.rho_alpha = rho_alpha;
   terms.rho_alpha_old = rho_alpha_old;
   terms.time_step = time_step;
+  terms.residual = time_step == 0.0;
   return t_.iterate(terms);
 }
 

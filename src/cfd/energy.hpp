@@ -51,7 +51,8 @@ class EnergySolver {
   [[nodiscard]] CellScalarField& heat_source() { return q_; }
 
   // One assemble-and-solve pass with the flow's mass flux and void fraction and the model's
-  // mu_t (turbulence may be null: laminar); time_step 0 is steady. Returns the residual.
+  // mu_t (turbulence may be null: laminar); time_step 0 is steady. Returns the residual before
+  // the solve for a steady pass, NaN for a transient one (not computed: no one reads it).
   double iterate(const FlowSolver& flow, const TurbulenceModel* turbulence, double time_step = 0.0);
   // Steady passes until the residual is below tolerance; returns the count (RunError if not).
   int solve_steady(const FlowSolver& flow, const TurbulenceModel* turbulence, double tolerance,

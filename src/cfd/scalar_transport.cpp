@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <limits>
+
 #include "cfd/discretisation.hpp"
 #include "cfd/turbulence.hpp"
 #include "core/error.hpp"
@@ -93,7 +95,8 @@ double ScalarTransport::iterate(const ScalarEquationTerms& t) {
   }
   add_source(m, t.source_explicit, t.source_implicit, system_);
   relax(settings_.relaxation, phi_, system_);
-  const double residual = system_.normalised_residual(m, phi_);
+  const double residual =
+      t.residual ? system_.normalised_residual(m, phi_) : std::numeric_limits<double>::quiet_NaN();
   pattern_.fill(system_, matrix_);
   x_ = Eigen::Map<const Vector>(phi_.data(), m.n_cells());
   b_ = Eigen::Map<const Vector>(system_.source.data(), m.n_cells());

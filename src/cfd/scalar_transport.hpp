@@ -36,6 +36,9 @@ struct ScalarEquationTerms {
   std::span<const double> rho_alpha;        // n_cells (transient only)
   std::span<const double> rho_alpha_old;    // n_cells (transient only)
   double time_step = 0.0;                   // 0: steady
+  // false: iterate() skips the residual before the solve (a gather over the mesh) for a caller
+  // that does not read it, and returns NaN.
+  bool residual = true;
 };
 
 class ScalarTransport {
@@ -58,7 +61,8 @@ class ScalarTransport {
   // solve (as iterate()'s return value is before it).
   [[nodiscard]] double last_final_residual() const { return final_residual_; }
 
-  // One assemble-and-solve pass; returns the normalised residual before the solve.
+  // One assemble-and-solve pass; returns the normalised residual before the solve (NaN when
+  // terms.residual is false).
   double iterate(const ScalarEquationTerms& terms);
   // Outer iterations until the residual before a solve is below `tolerance`; returns the count.
   // RunError if `max_iterations` passes do not get there.

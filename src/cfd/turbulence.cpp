@@ -290,6 +290,7 @@ class KEpsilon final : public TurbulenceModel {
     terms.time_step = time_step;
     terms.rho_alpha = rho_alpha;
     terms.rho_alpha_old = rho_alpha_old;
+    terms.residual = false;  // k's and epsilon's own residuals are not read (the flow's are)
 
     // Eq. 21: S = alpha G_k - alpha rho (eps/k) k, the sink implicit in k (Patankar Sec. 7.2).
     FaceScalarField& gamma = work.gamma;

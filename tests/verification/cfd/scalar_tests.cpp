@@ -3,6 +3,7 @@
 // unstructured triangles; an unsteady conduction mode for the implicit Euler step.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <iostream>
 #include <numbers>
@@ -148,6 +149,32 @@ TEST(HeatConduction, ImplicitEulerIsFirstOrderInTime) {
             << ", order in time " << order << "\n";
   EXPECT_GT(order, 0.85);
   EXPECT_LT(order, 1.15);
+}
+
+// A pass that skips the residual before its solve (ScalarEquationTerms::residual false, as
+// k-epsilon's and the transient energy's passes do) solves the same system: the same field to
+// the bit, and NaN in place of the residual.
+TEST(HeatConduction, PassWithoutTheResidualSolvesTheSameSystem) {
+  const mesh::Mesh m = load("square.geo", {{"cell_size", 0.05}});
+  std::vector<double> gamma(m.n_faces(), 1.0), rho(m.n_cells(), 1.0);
+  std::array<std::vector<double>, 2> result;
+  std::array<double, 2> residual{};
+  for (int with : {0, 1}) {
+    ScalarTransport t(m, fixed_everywhere([](const Vec3& x) { return x[0] + 0.5 * x[1]; }));
+    for (int c = 0; c < m.n_cells(); ++c) t.values()[c] = std::sin(pi * m.cell_centres[c][0]);
+    ScalarEquationTerms terms;
+    terms.diffusivity = gamma;
+    terms.rho_alpha = rho;
+    terms.rho_alpha_old = rho;
+    terms.time_step = 1e-3;
+    terms.residual = with == 1;
+    t.store_old();
+    residual[with] = t.iterate(terms);
+    result[with] = t.values();
+  }
+  EXPECT_TRUE(std::isnan(residual[0]));
+  EXPECT_GT(residual[1], 0.0);
+  EXPECT_EQ(result[0], result[1]);
 }
 
 }  // namespace
