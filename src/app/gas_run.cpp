@@ -23,6 +23,9 @@ std::int64_t integer_of(const io::RestartExtras& e, const std::string& name) {
   return e.integer_values(name, "", "", 1)[0];
 }
 
+// A JSON number, or null for NaN and infinities (which JSON has not).
+std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : "null"; }
+
 const char* const residuals_header =
     "time,continuity_error,momentum_residual,pressure_residual,momentum_iterations,"
     "pressure_iterations";
@@ -73,6 +76,9 @@ GasRun::GasRun(const CaseSetup& setup, dem::DemSolver& dem, const fs::path& outp
   if (c.tube) {
     tube_.emplace(solver_, c.tube->patch, c.tube->centre, static_cast<int>(c.tube->bins),
                   setup.tube_temperature);
+    // Whole gas steps per block of the standard errors.
+    tube_->set_block(
+        std::max<std::int64_t>(1, std::llround(c.tube->block_time / solver_.time_step())));
   }
   if (resume_from) {
     const io::RestartExtras& e = *resume_from;
@@ -106,6 +112,14 @@ GasRun::GasRun(const CaseSetup& setup, dem::DemSolver& dem, const fs::path& outp
                       real_of(e, "gas/next_snapshot_time").at(0));
     if (tube_) {
       tube_->restore(real_of(e, "tube/sums"), integer_of(e, "tube/samples"));
+      // A checkpoint of an ember before the blocks (session 12): the samples so far are in no
+      // block, so this run reports no standard error.
+      if (e.real.contains("tube/blocks")) {
+        tube_->blocks().restore(real_of(e, "tube/blocks"),
+                                integer_of(e, "tube/samples_in_last_block"));
+      } else if (tube_->samples() > 0) {
+        tube_->blocks().forget();
+      }
       next_probe_ = real_of(e, "tube/next_probe_time").at(0);
       probes_.emplace(io::CsvSeries::resume(output / "probes.csv", probes_header(), time));
     }
@@ -168,6 +182,8 @@ void GasRun::save(io::RestartExtras& e) const {
   if (tube_) {
     e.real["tube/sums"] = tube_->sums();
     e.integer["tube/samples"] = {tube_->samples()};
+    e.real["tube/blocks"] = tube_->blocks().state();
+    e.integer["tube/samples_in_last_block"] = {tube_->blocks().partial_count()};
     e.real["tube/next_probe_time"] = {next_probe_};
   }
 }
@@ -213,14 +229,18 @@ std::string GasRun::summary_json() const {
   if (tube_) {
     const coupling::TubeSample m = tube_->mean();
     const auto& t = *setup_.config.tube;
+    // Batch means (core/batch_means.hpp): null below two blocks.
+    const auto se = tube_->blocks().standard_error();
     out += fmt::format(
         ",\n  \"tube\": {{\n    \"statistics_start\": {:g},\n    \"statistics_end\": {:.9g},\n"
         "    \"samples\": {},\n    \"wall_temperature\": {:g},\n    \"bed_temperature\": {:.6g},\n"
-        "    \"solids_fraction\": {:.6g},\n    \"h_gas\": {:.6g},\n    \"h_particle\": {:.6g}\n  "
-        "}}",
+        "    \"solids_fraction\": {:.6g},\n    \"h_gas\": {:.6g},\n    \"h_particle\": {:.6g},\n"
+        "    \"block_time\": {:g},\n    \"blocks\": {},\n    \"standard_error\": "
+        "{{\"solids_fraction\": {}, \"h_gas\": {}, \"h_particle\": {}}}\n  }}",
         t.statistics_start, solver_.time() - run_start_time_, tube_->samples(),
         tube_->wall_temperature(), m.bed_temperature, tube_->tube_average(m.solids_fraction),
-        tube_->tube_average(m.h_gas), tube_->tube_average(m.h_particle));
+        tube_->tube_average(m.h_gas), tube_->tube_average(m.h_particle), t.block_time,
+        tube_->blocks().blocks(), json_number(se[0]), json_number(se[1]), json_number(se[2]));
   }
   return out;
 }

@@ -626,6 +626,14 @@ std::vector<KeySpec> build_case_schema() {
        .range = greater_than(0),
        .default_value = 1e-3,
        .bind = member(&CaseConfig::tube, &TubeConfig::probes_interval)},
+      {.path = "tube.block_time",
+       .type = K::number,
+       .presence = P::defaulted,
+       .description = "simulated time per block of the tube averages' standard errors (batch "
+                      "means; a block should outlast a few bubble periods) [s]",
+       .range = greater_than(0),
+       .default_value = 0.5,
+       .bind = member(&CaseConfig::tube, &TubeConfig::block_time)},
   };
 }
 

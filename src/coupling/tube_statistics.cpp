@@ -47,6 +47,7 @@ void TubeStatistics::accumulate(const TubeSample& s) {
   }
   sum_.bed_temperature += s.bed_temperature;
   ++count_;
+  blocks_.add({tube_average(s.solids_fraction), tube_average(s.h_gas), tube_average(s.h_particle)});
 }
 
 TubeSample TubeStatistics::mean() const {

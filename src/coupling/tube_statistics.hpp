@@ -4,13 +4,17 @@
 // conduction of Eqs. 16-17 averaged over the DEM sub-steps), both against T_bed
 // (bed_gas_temperature); and their running time averages from a start time.
 //
-// Usage: TubeStatistics t(solver, "tube", centre, 24, 373.0); after each step:
-//   const TubeSample s = t.sample(solver); if (time >= start) t.accumulate(s);
+// The tube averages of the accumulated samples are also kept in blocks (batch means,
+// core/batch_means.hpp) for the standard errors of their time averages.
+//
+// Usage: TubeStatistics t(solver, "tube", centre, 24, 373.0); t.set_block(samples); after each
+// step: const TubeSample s = t.sample(solver); if (time >= start) t.accumulate(s);
 #pragma once
 
 #include <string>
 #include <vector>
 
+#include "core/batch_means.hpp"
 #include "coupling/coupled_solver.hpp"
 #include "coupling/tube_bins.hpp"
 
@@ -42,12 +46,21 @@ class TubeStatistics {
   [[nodiscard]] std::vector<double> sums() const;
   void restore(const std::vector<double>& sums, std::int64_t count);
 
+  // Blocks of `samples` accumulated samples for the standard errors; set before the first
+  // (it starts the blocks afresh).
+  void set_block(std::int64_t samples) { blocks_ = BatchMeans<3>(samples); }
+  // The tube averages of solids fraction, h gas and h particle per accumulated sample, in
+  // blocks: standard_error() of their time averages (NaN below two blocks).
+  [[nodiscard]] const BatchMeans<3>& blocks() const { return blocks_; }
+  BatchMeans<3>& blocks() { return blocks_; }
+
  private:
   TubeBins bins_;
   unsigned tube_wall_ = 0;
   double wall_temperature_;
   TubeSample sum_;
   std::int64_t count_ = 0;
+  BatchMeans<3> blocks_;
 };
 
 }  // namespace ember::coupling

@@ -148,7 +148,8 @@ TEST(RunControl, ResumeIsBitIdenticalTwoThreads) { check_bit_identical_resume(2)
 
 // The same with the gas on (the quick case's gas, inlet 1.2 m/s, k-epsilon, energy, a hot tube):
 // particles, gas fields, tube statistics, probes.csv, tube_profile.csv and the gas series of a
-// run stopped at T/2 and resumed equal those of the run done in one go, bit for bit.
+// run stopped at T/2 and resumed equal those of the run done in one go, bit for bit; so do the
+// standard errors' blocks (6 gas steps each: 3 whole blocks and 3 samples at the stop).
 const std::string coupled_gas =
     "gas:\n"
     "  boundaries:\n"
@@ -157,7 +158,7 @@ const std::string coupled_gas =
     "    - {patch: walls, type: wall}\n"
     "    - {patch: tube, type: wall, temperature: 373.0}\n"
     "tube: {patch: tube, centre: [0.03, 0.035], statistics_start: 0.001, probes_interval: "
-    "2.0e-4}\n";
+    "2.0e-4, block_time: 3.0e-4}\n";
 
 void check_bit_identical_coupled_resume(int threads) {
   const fs::path dir = test_folder();
@@ -186,9 +187,20 @@ void check_bit_identical_coupled_resume(int threads) {
   expect_same_state(ca, io::read_checkpoint(b.back()));
   EXPECT_EQ(ca.restart.extras.real.count("gas/ux"), 1U);
   EXPECT_EQ(ca.restart.extras.real.count("tube/sums"), 1U);
+  EXPECT_EQ(ca.restart.extras.real.at("tube/blocks").size(), 3U * (1 + 10));  // 60 samples
   for (const char* file : {"probes.csv", "tube_profile.csv", "gas.pvd"}) {
     EXPECT_EQ(read_text(dir / "full" / file), read_text(dir / "split" / file)) << file;
   }
+  // The standard errors of the tube averages, from the 10 blocks, the same in both runs.
+  const auto errors = [](const fs::path& summary) {
+    const std::string text = read_text(summary);
+    const auto at = text.find("\"standard_error\"");
+    return at == std::string::npos ? std::string() : text.substr(at, text.find('}', at) - at);
+  };
+  const std::string full_errors = errors(dir / "full/summary.json");
+  EXPECT_NE(full_errors.find("\"h_gas\": "), std::string::npos) << full_errors;
+  EXPECT_EQ(full_errors.find("null"), std::string::npos) << full_errors;
+  EXPECT_EQ(errors(dir / "split/summary.json"), full_errors);
   // One probe row per 2e-4 s from t = 0 of the run phase to 0.004 s, and the header.
   const std::string probes = read_text(dir / "full/probes.csv");
   EXPECT_EQ(std::count(probes.begin(), probes.end(), '\n'), 1 + 21);
