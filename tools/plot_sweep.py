@@ -21,6 +21,8 @@ both at 1.2 m/s). Writes to OUT_FOLDER (default: the parent of the runs):
   fig14.png  the three averages against inlet velocity, runs with d = 1 mm (cases 1-3);
   fig15.png  the three averages against particle diameter, runs at 1.2 m/s (cases 1, 4, 5);
   sweep.csv  one row per run.
+Where a run's summary.json has the standard errors of its averages (batch means, ember from
+session 12), the figures draw two standard errors either side and sweep.csv keeps them.
 Works with any subset of the cases and says which are missing; runs with no samples in their
 averages are listed in sweep.csv but left out of the figures. Needs only numpy and matplotlib.
 """
@@ -46,7 +48,9 @@ QUANTITIES = [("solids_fraction", "solids fraction [-]"),
               ("h_particle", "h particle-tube [W/m$^2$/K]")]
 COLUMNS = ["case", "paper_case", "folder", "inlet_velocity", "particle_diameter", "samples",
            "statistics_start", "statistics_end", "wall_temperature", "bed_temperature",
-           "solids_fraction", "h_gas", "h_particle"]
+           "solids_fraction", "h_gas", "h_particle", "blocks", "se_solids_fraction", "se_h_gas",
+           "se_h_particle"]
+INTEGER_COLUMNS = ("paper_case", "samples", "blocks")
 
 
 def resolved_case(log_path):
@@ -164,6 +168,10 @@ def read_run(folder):
     for key in COLUMNS:
         if key in tube:
             row[key] = tube[key]
+    # The standard errors by batch means (docs/output.md), where the run has them (null: too
+    # few blocks; absent: an ember before session 12).
+    for key, _ in QUANTITIES:
+        row["se_" + key] = (tube.get("standard_error") or {}).get(key)
     if velocity is None or diameter is None:
         print(f"{folder}: inlet velocity or particle diameter not found in summary.json or "
               f"run.log; left out of the figures")
@@ -185,7 +193,7 @@ def read_table(path):
                     row[key] = text
                 else:
                     number = float(text)
-                    row[key] = int(number) if key in ("paper_case", "samples") else number
+                    row[key] = int(number) if key in INTEGER_COLUMNS else number
             rows.append(row)
     print(f"{path}: {len(rows)} earlier runs")
     return rows
@@ -216,6 +224,12 @@ def draw_figure(rows, x_of, x_label, title, missing, out):
     for ax, (key, label) in zip(axes, QUANTITIES):
         xs, ys = [x_of(r) for r in rows], [r[key] for r in rows]
         ax.plot(xs, ys, "o-", color="C0")
+        # Two standard errors of the time average either side, for the runs that have them.
+        bars = [(x, y, 2 * r["se_" + key]) for x, y, r in zip(xs, ys, rows)
+                if r.get("se_" + key) is not None]
+        if bars:
+            ax.errorbar([b[0] for b in bars], [b[1] for b in bars], yerr=[b[2] for b in bars],
+                        fmt="none", ecolor="C0", capsize=3)
         for x, y, r in zip(xs, ys, rows):
             ax.annotate(r["case"], (x, y), textcoords="offset points", xytext=(4, 4), fontsize=8)
         ax.set_xlabel(x_label)
@@ -224,6 +238,8 @@ def draw_figure(rows, x_of, x_label, title, missing, out):
         if not rows:
             ax.text(0.5, 0.5, "no run", transform=ax.transAxes, ha="center", color="0.5")
     note = f"missing: {', '.join(f'case {n}' for n in missing)}" if missing else "all cases"
+    if any(r.get("se_" + key) is not None for r in rows for key, _ in QUANTITIES):
+        note += "; bars: 2 standard errors of the time average (batch means)"
     fig.suptitle(f"{title} ({note})")
     fig.tight_layout()
     fig.savefig(out, dpi=150)

@@ -150,7 +150,9 @@ TEST(PlotTube, DrawsProbesAndProfilePngs) {
 
 // tools/plot_sweep.py on a parent folder holding two of the five cases: the velocity and the
 // diameter come from the resolved case in run.log, the missing cases are named; then from the
-// sweep.csv it wrote plus one run folder, whose row replaces the table's.
+// sweep.csv it wrote plus one run folder, whose row replaces the table's. Case 1 has the
+// standard errors of session 12 (h particle's null: too few blocks), case 4 none: both plot,
+// and the table keeps what each has.
 TEST(PlotSweep, DrawsFiguresAndTableFromASubsetOfCases) {
   const std::string python = python_with_matplotlib();
   if (python.empty()) GTEST_SKIP() << "no python3 with numpy and matplotlib";
@@ -159,15 +161,20 @@ TEST(PlotSweep, DrawsFiguresAndTableFromASubsetOfCases) {
     const char* name;
     const char* diameter;
     double h_gas;
+    const char* errors;
   };
-  for (const Run& run : {Run{"case1", "0.001", 95.0}, Run{"case4", "0.0015", 70.0}}) {
+  for (const Run& run :
+       {Run{"case1", "0.001", 95.0,
+            ", \"blocks\": 20, \"standard_error\": {\"solids_fraction\": 0.01, \"h_gas\": 2.5, "
+            "\"h_particle\": null}"},
+        Run{"case4", "0.0015", 70.0, ""}}) {
     const auto dir = folder / "runs" / run.name;
     std::filesystem::create_directories(dir);
     std::ofstream(dir / "summary.json")
         << "{\"case\": \"" << run.name << "\", \"time\": 20, \"tube\": {\"statistics_start\": 10, "
         << "\"statistics_end\": 20, \"samples\": 200000, \"wall_temperature\": 373, "
         << "\"bed_temperature\": 300, \"solids_fraction\": 0.3, \"h_gas\": " << run.h_gas
-        << ", \"h_particle\": 1.2}}\n";
+        << ", \"h_particle\": 1.2" << run.errors << "}}\n";
     // The head of run.log: the resolved case between two log lines, as ember run writes it.
     const std::string yaml = std::string("name: \"") + run.name +
                              "\"\nparticles:\n  diameter: " + run.diameter +
@@ -190,6 +197,8 @@ TEST(PlotSweep, DrawsFiguresAndTableFromASubsetOfCases) {
   const std::string table = test::read_bytes(folder / "runs" / "sweep.csv");
   EXPECT_NE(table.find("case1,1,"), std::string::npos) << table;
   EXPECT_NE(table.find(",1.2,0.0015,200000,"), std::string::npos) << table;
+  EXPECT_NE(table.find(",0.3,95,1.2,20,0.01,2.5,\r\n"), std::string::npos) << table;
+  EXPECT_NE(table.find(",0.3,70,1.2,,,,\r\n"), std::string::npos) << table;
 
   // Redrawn from that sweep.csv with case 4's folder again, after its run moved on (h gas 70 ->
   // 72): the table's case 1 stays, case 4 is the folder's.
