@@ -31,12 +31,14 @@ class CellLocator {
 
   // The faces of a cell whose lines pass within `reach` of a point, in the cell's own order: the
   // only ones a point within `reach` of it can be outside of. None: a circle of radius `reach`
-  // lies in the cell (distance_to_edges() >= reach).
+  // about the point lies in the cell.
   static constexpr int kMaxNearFaces = 8;
   struct NearFaces {
     std::array<std::uint32_t, kMaxNearFaces> edge{};
     int count = 0;
-    bool all_listed = true;  // false: more than kMaxNearFaces, none of them listed
+    // false: more than kMaxNearFaces (count is then kMaxNearFaces + 1), so locate_near()
+    // walks on all the faces
+    bool all_listed = true;
   };
   [[nodiscard]] NearFaces near_faces(int cell, const Vec2& centre, double reach) const;
   // locate_near(cell, p) for a point p within `reach` of `centre`, with near = near_faces(cell,
