@@ -74,11 +74,11 @@ GasRun::GasRun(const CaseSetup& setup, dem::DemSolver& dem, const fs::path& outp
                      : io::CsvSeries(output / "gas_residuals.csv", residuals_header)) {
   const auto& c = setup.config;
   if (c.tube) {
-    tube_.emplace(solver_, c.tube->patch, c.tube->centre, static_cast<int>(c.tube->bins),
-                  setup.tube_temperature);
     // Whole gas steps per block of the standard errors.
-    tube_->set_block(
-        std::max<std::int64_t>(1, std::llround(c.tube->block_time / solver_.time_step())));
+    const std::int64_t block =
+        std::max<std::int64_t>(1, std::llround(c.tube->block_time / solver_.time_step()));
+    tube_.emplace(solver_, c.tube->patch, c.tube->centre, static_cast<int>(c.tube->bins),
+                  setup.tube_temperature, block);
   }
   if (resume_from) {
     const io::RestartExtras& e = *resume_from;

@@ -25,7 +25,7 @@ class BatchMeans {
  public:
   using Values = std::array<double, N>;
 
-  explicit BatchMeans(std::int64_t block = 1) : block_(block) {
+  explicit BatchMeans(std::int64_t block) : block_(block) {
     if (block < 1) throw Error("batch means: a block holds at least one sample");
   }
 

@@ -18,10 +18,12 @@ unsigned wall_index(const dem::WallSet& walls, const std::string& patch) {
 }  // namespace
 
 TubeStatistics::TubeStatistics(const CoupledSolver& solver, const std::string& patch,
-                               const Vec2& centre, int bins, double wall_temperature)
+                               const Vec2& centre, int bins, double wall_temperature,
+                               std::int64_t block_samples)
     : bins_(solver.flow().mesh(), patch, centre, solver.settings().void_fraction.depth, bins),
       tube_wall_(wall_index(solver.dem().walls(), patch)),
-      wall_temperature_(wall_temperature) {
+      wall_temperature_(wall_temperature),
+      blocks_(block_samples) {
   const auto n = static_cast<std::size_t>(bins);
   sum_.solids_fraction.assign(n, 0.0);
   sum_.h_gas.assign(n, 0.0);

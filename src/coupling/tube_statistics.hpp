@@ -7,8 +7,8 @@
 // The tube averages of the accumulated samples are also kept in blocks (batch means,
 // core/batch_means.hpp) for the standard errors of their time averages.
 //
-// Usage: TubeStatistics t(solver, "tube", centre, 24, 373.0); t.set_block(samples); after each
-// step: const TubeSample s = t.sample(solver); if (time >= start) t.accumulate(s);
+// Usage: TubeStatistics t(solver, "tube", centre, 24, 373.0, block_samples); after each step:
+//   const TubeSample s = t.sample(solver); if (time >= start) t.accumulate(s);
 #pragma once
 
 #include <string>
@@ -27,9 +27,10 @@ struct TubeSample {
 
 class TubeStatistics {
  public:
-  // `patch` is both the mesh patch and the DEM wall of the tube, held at wall_temperature.
+  // `patch` is both the mesh patch and the DEM wall of the tube, held at wall_temperature;
+  // `block_samples` accumulated samples make a block of the standard errors.
   TubeStatistics(const CoupledSolver& solver, const std::string& patch, const Vec2& centre,
-                 int bins, double wall_temperature);
+                 int bins, double wall_temperature, std::int64_t block_samples);
 
   [[nodiscard]] TubeSample sample(const CoupledSolver& solver) const;
   void accumulate(const TubeSample& s);
@@ -46,9 +47,6 @@ class TubeStatistics {
   [[nodiscard]] std::vector<double> sums() const;
   void restore(const std::vector<double>& sums, std::int64_t count);
 
-  // Blocks of `samples` accumulated samples for the standard errors; set before the first
-  // (it starts the blocks afresh).
-  void set_block(std::int64_t samples) { blocks_ = BatchMeans<3>(samples); }
   // The tube averages of solids fraction, h gas and h particle per accumulated sample, in
   // blocks: standard_error() of their time averages (NaN below two blocks).
   [[nodiscard]] const BatchMeans<3>& blocks() const { return blocks_; }
