@@ -148,7 +148,7 @@ void GasRun::sample() {
     }
     probes_->append(row);
     const double every = setup_.config.tube->probes_interval;
-    next_probe_ = (std::floor(t / every + 1e-9) + 1) * every;
+    next_probe_ = next_due_time(t, solver_.time_step(), every);
   }
 }
 

@@ -14,6 +14,17 @@
 
 namespace ember::app {
 
+// The next due time of a series sampled every `interval`, after a sample at `time` taken because
+// a due time lay within half a `step` of it: the multiple of `interval` after that one. It is
+// measured from time + step / 2, not from `time` alone: the simulated clock, a sum of many
+// steps, drifts below the multiples by more than any fixed epsilon (1e-10 s after 10^6 DEM
+// steps), and a due time measured from `time` was then the one just sampled, so every sample was
+// taken twice, one step apart (sessions 1-11: after some 2 s of Case 1's probes, 5 s of its
+// snapshots).
+inline double next_due_time(double time, double step, double interval) {
+  return (std::floor((time + 0.5 * step) / interval) + 1) * interval;
+}
+
 class SnapshotSeries {
  public:
   using Writer = std::function<void(const std::filesystem::path& file, double time)>;
@@ -41,7 +52,7 @@ class SnapshotSeries {
   void maybe_write(double time, double step) {
     if (interval_ <= 0 || time + 0.5 * step < next_) return;
     write(time);
-    next_ = (std::floor(time / interval_ + 1e-9) + 1) * interval_;
+    next_ = next_due_time(time, step, interval_);
   }
   void write(double time) {
     const std::filesystem::path rel =

@@ -1,5 +1,5 @@
 ember_test(test_app SOURCES case_check_tests.cpp settled_bed_tests.cpp run_control_tests.cpp
-  quick_case_tests.cpp
+  quick_case_tests.cpp snapshot_schedule_tests.cpp
   LIBS ember_app)
 target_compile_definitions(test_app PRIVATE EMBER_EXECUTABLE="$<TARGET_FILE:ember>")
 add_dependencies(test_app ember)
