@@ -42,7 +42,6 @@ class BatchMeans {
 
   // The blocks completed so far.
   [[nodiscard]] std::int64_t blocks() const { return static_cast<std::int64_t>(means_.size()); }
-  [[nodiscard]] std::int64_t block() const { return block_; }
 
   // sd(block means) / sqrt(blocks) per quantity; NaN with fewer than two blocks, or when the
   // series was not blocked from its start (forget()).

@@ -93,18 +93,13 @@ int CellLocator::walk(int from, const Vec2& p, int max_steps) const {
   int cell = from;
   for (int step = 0; step < max_steps; ++step) {
     const auto c = static_cast<std::size_t>(cell);
-    double farthest = 0;
-    int across = -1;
+    Crossing crossing;
     for (std::uint32_t k = edge_offsets_[c]; k < edge_offsets_[c + 1]; ++k) {
-      const double d = signed_distance(edges_[k], p);
-      if (d < farthest) {
-        farthest = d;
-        across = edges_[k].neighbour;
-      }
+      crossing.consider(edges_[k], p);
     }
-    if (farthest == 0) return cell;  // on the inner side of every face
-    if (across < 0) return -1;       // out through the boundary: the grid decides
-    cell = across;
+    if (crossing.inside()) return cell;  // on the inner side of every face
+    if (crossing.across < 0) return -1;  // out through the boundary: the grid decides
+    cell = crossing.across;
   }
   return -1;
 }
@@ -120,30 +115,23 @@ CellLocator::NearFaces CellLocator::near_faces(int cell, const Vec2& centre, dou
   for (std::uint32_t k = edge_offsets_[c]; k < edge_offsets_[c + 1]; ++k) {
     if (!(signed_distance(edges_[k], centre) < reach)) continue;
     if (near.count == kMaxNearFaces) {
-      near.all_listed = false;
-      continue;
+      near.count = kMaxNearFaces + 1;  // too many to list
+      break;
     }
     near.edge[static_cast<std::size_t>(near.count++)] = k;
   }
-  if (!near.all_listed) near.count = kMaxNearFaces + 1;
   return near;
 }
 
 int CellLocator::locate_near(int cell, const NearFaces& near, const Vec2& p) const {
-  if (!near.all_listed) return locate_near(cell, p);
+  if (!near.all_listed()) return locate_near(cell, p);
   // walk()'s first step on the listed faces only, in the same order (the same ties).
-  double farthest = 0;
-  int across = -1;
+  Crossing crossing;
   for (int i = 0; i < near.count; ++i) {
-    const Edge& e = edges_[near.edge[static_cast<std::size_t>(i)]];
-    const double d = signed_distance(e, p);
-    if (d < farthest) {
-      farthest = d;
-      across = e.neighbour;
-    }
+    crossing.consider(edges_[near.edge[static_cast<std::size_t>(i)]], p);
   }
-  if (farthest == 0) return cell;
-  const int found = across < 0 ? -1 : walk(across, p, kMaxWalkSteps - 1);
+  if (crossing.inside()) return cell;
+  const int found = crossing.across < 0 ? -1 : walk(crossing.across, p, kMaxWalkSteps - 1);
   return found >= 0 ? found : locate(p);
 }
 

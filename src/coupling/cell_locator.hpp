@@ -35,10 +35,8 @@ class CellLocator {
   static constexpr int kMaxNearFaces = 8;
   struct NearFaces {
     std::array<std::uint32_t, kMaxNearFaces> edge{};
-    int count = 0;
-    // false: more than kMaxNearFaces (count is then kMaxNearFaces + 1), so locate_near()
-    // walks on all the faces
-    bool all_listed = true;
+    int count = 0;  // kMaxNearFaces + 1: more than that, none used (locate_near walks on all)
+    [[nodiscard]] bool all_listed() const { return count <= kMaxNearFaces; }
   };
   [[nodiscard]] NearFaces near_faces(int cell, const Vec2& centre, double reach) const;
   // locate_near(cell, p) for a point p within `reach` of `centre`, with near = near_faces(cell,
@@ -76,6 +74,20 @@ class CellLocator {
   [[nodiscard]] static double signed_distance(const Edge& e, const Vec2& p) {
     return e.nx * p[0] + e.ny * p[1] - e.offset;
   }
+  // One step of a walk: of the faces considered in turn, the one p is farthest outside of (the
+  // first of equals), and the cell across it. Shared by both walks, whose answers must agree.
+  struct Crossing {
+    double farthest = 0;
+    int across = -1;
+    void consider(const Edge& e, const Vec2& p) {
+      const double d = signed_distance(e, p);
+      if (d < farthest) {
+        farthest = d;
+        across = e.neighbour;
+      }
+    }
+    [[nodiscard]] bool inside() const { return farthest == 0; }
+  };
 
   const mesh::Mesh& mesh_;
   std::vector<Edge> edges_;  // the faces of cell c: edge_offsets_[c], [c + 1]

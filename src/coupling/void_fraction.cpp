@@ -34,14 +34,16 @@ void VoidFraction::shares_of(const dem::ParticleStore2& p, std::size_t i, Chunk&
   const Vec2 centre = p.position(i);
   const int home = locator_.locate_from(p.cell_hint[i], centre);
   p.cell_hint[i] = home;
+  if (home < 0) {
+    ++out.outside;
+    out.counts.push_back(0);
+    return;
+  }
   const std::size_t first = out.cells.size();
   const double r = p.radius[i];
   // The faces of its cell a sample point can be outside of: those within r of the centre.
-  const CellLocator::NearFaces near =
-      home < 0 ? CellLocator::NearFaces{} : locator_.near_faces(home, centre, r);
-  if (home < 0) {
-    ++out.outside;
-  } else if (near.count == 0) {
+  const CellLocator::NearFaces near = locator_.near_faces(home, centre, r);
+  if (near.count == 0) {
     // Wholly inside its cell (the common case in cells larger than a particle): every sample
     // point is there, no need to locate them.
     out.cells.push_back(home);

@@ -222,7 +222,7 @@ TEST(CellLocator, NearFacesOfAManySidedCellFallBackToTheFullWalk) {
   const mesh::Mesh mesh = mesh::build_mesh(in);
   const CellLocator locator(mesh, 0.5);
   const CellLocator::NearFaces near = locator.near_faces(0, {{0.0, 0.0}}, 1.0);
-  EXPECT_FALSE(near.all_listed);
+  EXPECT_FALSE(near.all_listed());
   EXPECT_GT(near.count, 0);
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-0.999, 0.999);
