@@ -299,12 +299,16 @@ bool CoupledSolver::void_fraction_is_current() const {
 }
 
 namespace {
-// Sets a flag when it goes out of scope, by a return or an exception.
+// Sets a flag when it goes out of scope, by a return or an exception, and wakes a thread that
+// waits on it.
 struct SetOnExit {
   explicit SetOnExit(std::atomic<bool>& f) : flag(f) {}
   SetOnExit(const SetOnExit&) = delete;
   SetOnExit& operator=(const SetOnExit&) = delete;
-  ~SetOnExit() { flag.store(true, std::memory_order_release); }
+  ~SetOnExit() {
+    flag.store(true, std::memory_order_release);
+    flag.notify_all();
+  }
   std::atomic<bool>& flag;
 };
 }  // namespace
@@ -384,6 +388,11 @@ void CoupledSolver::step() {
               void_fraction_seconds = part_clock.seconds();
               void_fraction_done = true;
             }
+            // Done before the gas (Cases 2-4: the gas is the longer part): sleep until it is
+            // done rather than spin at the end of the sections (libgomp spins some 300,000
+            // turns by default), which on a shared machine takes from the gas's core (Case 4's
+            // step -2%, docs/results.md, "Cost").
+            gas_done.wait(false, std::memory_order_acquire);
           },
           dem_failure);
 #pragma omp section
