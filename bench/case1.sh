@@ -130,5 +130,16 @@ for t, ss in runs.items():
           f"{share('dem'):.0f}%, gas {share('gas'):.0f}%, locating + void fraction "
           f"{share('locate_and_void_fraction'):.0f}% (the three side by side on 2+ threads), "
           f"exchange {share('exchange'):.0f}%")
+# How much of the cores' worth the threads reach: t threads against t times the one-thread
+# rate. At 100% the target of 20 simulated s per wall hour still needs a one-thread rate of 20/t.
+if "1" in runs:
+    one = statistics.median(s["simulated_seconds_per_wall_hour"] for s in runs["1"])
+    for t, ss in runs.items():
+        if t == "1":
+            continue
+        rate = statistics.median(s["simulated_seconds_per_wall_hour"] for s in ss)
+        print(f"threads {t}: {100 * rate / (int(t) * one):.0f}% of {t} times the one-thread "
+              f"rate; the target of 20 needs a one-thread rate of {20 / int(t):.3g} even at 100% "
+              f"(now {one:.3g})")
 PY
 fi
