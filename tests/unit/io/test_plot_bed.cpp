@@ -1,8 +1,14 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <iomanip>
+#include <map>
+#include <random>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "io/segments_csv.hpp"
 #include "io/vtk_mesh.hpp"
@@ -219,6 +225,105 @@ TEST(PlotSweep, DrawsFiguresAndTableFromASubsetOfCases) {
   EXPECT_NE(merged.find("case1,1,"), std::string::npos) << merged;
   EXPECT_NE(merged.find(",200001,10,20,373,300,0.3,72.0,"), std::string::npos) << merged;
   EXPECT_EQ(merged.find("\ncase4,"), merged.rfind("\ncase4,")) << merged;  // one row of case 4
+}
+
+// tools/block_length.py on a probe series of known statistics: an AR(1) series x_t = phi x_t-1
+// + e_t (unit innovations) has the standard error of its mean 1 / ((1 - phi) sqrt(N)) for N
+// samples (e.g. Flyvbjerg & Petersen 1989); blocks of one sample give sigma_x / sqrt(N), low by
+// sqrt((1 + phi) / (1 - phi)) = sqrt(19) at phi = 0.9. White noise gives 1 / sqrt(N) for any
+// block. Rows before the statistics window and repeated rows must not count.
+TEST(BlockLength, StandardErrorOfSeriesOfKnownCorrelation) {
+  const std::string python = python_with_matplotlib();
+  if (python.empty()) GTEST_SKIP() << "no python3 with numpy";
+  const auto folder = test::fresh_folder();
+  const double settle = 0.5, start = 10.0, interval = 1e-3, phi = 0.9;
+  const int samples = 100'000;  // 100 s of gas in the window
+  std::mt19937 rng(12345);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  {
+    std::ofstream csv(folder / "probes.csv");
+    csv << "time,bed_temperature,h_gas_7.5,solids_fraction_7.5\n";
+    // Before the window: values far off, which must not count.
+    for (int i = 0; i < 1000; ++i) {
+      csv << settle + start - 1.0 + i * interval << ",300,1e6,1e6\n";
+    }
+    double x = 0;
+    for (int i = 0; i < samples; ++i) {
+      x = phi * x + normal(rng);
+      const double t = settle + start + i * interval;
+      csv << std::setprecision(12) << t << ",300," << x << "," << normal(rng) << "\n";
+      // Every 7th row written twice one gas step later, as runs before session 12 did.
+      if (i % 7 == 3) csv << t + 5e-5 << ",300,1e6,1e6\n";
+    }
+  }
+  std::ofstream(folder / "summary.json")
+      << "{\"settle_time\": " << settle << ", \"tube\": {\"statistics_start\": " << start
+      << ", \"statistics_end\": " << start + (samples - 1) * interval << "}}\n";
+
+  const auto table = folder / "errors.csv";
+  ASSERT_EQ(
+      run_tool(python, "block_length.py",
+               folder.string() + " --blocks 0.001 0.01 1 50 100 --csv " + table.string(), folder),
+      0)
+      << test::read_bytes(folder / "log.txt");
+  const std::string log = test::read_bytes(folder / "log.txt");
+  EXPECT_NE(log.find("100000 rows"), std::string::npos) << log;
+  EXPECT_NE(log.find("repeated rows dropped"), std::string::npos) << log;
+
+  // column -> mean, then the errors for the five block lengths ("" for fewer than two blocks).
+  std::map<std::string, std::vector<std::string>> rows;
+  std::istringstream lines(test::read_bytes(table));
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_EQ(line.substr(0, 13), "column,mean,s") << line;
+  while (std::getline(lines, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::vector<std::string> cells;
+    std::stringstream cell_stream(line);
+    for (std::string c; std::getline(cell_stream, c, ',');) cells.push_back(c);
+    if (line.back() == ',') cells.emplace_back();
+    ASSERT_EQ(cells.size(), 7u) << line;
+    rows[cells[0]] = {cells.begin() + 1, cells.end()};
+  }
+  ASSERT_EQ(rows.size(), 2u);
+  const auto& ar = rows["h_gas_7.5"];
+  const auto& white = rows["solids_fraction_7.5"];
+  const double n = samples;
+  // The means: near 0 (the far-off rows left out would move them by some 10 or 6e3).
+  EXPECT_LT(std::abs(std::stod(ar[0])), 0.15);
+  EXPECT_LT(std::abs(std::stod(white[0])), 0.02);
+  // Blocks of 1 s (1,000 samples, 100 blocks, some 20 correlation times each): the exact error
+  // to the estimate's own scatter (1 / sqrt(2 x 99) = 7%) and bias (1%).
+  EXPECT_NEAR(std::stod(ar[3]), 1.0 / ((1 - phi) * std::sqrt(n)), 0.2 / ((1 - phi) * std::sqrt(n)));
+  // Blocks of one sample: sigma_x / sqrt(N), sigma_x^2 = 1 / (1 - phi^2), to 5%.
+  const double naive = std::sqrt(1.0 / (1 - phi * phi) / n);
+  EXPECT_NEAR(std::stod(ar[1]), naive, 0.05 * naive);
+  // White noise: 1 / sqrt(N) for short and long blocks.
+  EXPECT_NEAR(std::stod(white[1]), 1.0 / std::sqrt(n), 0.05 / std::sqrt(n));
+  EXPECT_NEAR(std::stod(white[3]), 1.0 / std::sqrt(n), 0.2 / std::sqrt(n));
+  // 50 s blocks: two of them, an error; 100 s: one block, none.
+  EXPECT_FALSE(ar[4].empty());
+  EXPECT_TRUE(ar[5].empty()) << ar[5];
+}
+
+// Bad input: a clear message naming the file and a non-zero exit.
+TEST(BlockLength, MissingSeriesOrWindowIsAnError) {
+  const std::string python = python_with_matplotlib();
+  if (python.empty()) GTEST_SKIP() << "no python3 with numpy";
+  const auto folder = test::fresh_folder();
+  std::ofstream(folder / "summary.json") << "{\"tube\": {\"statistics_start\": 1}}\n";
+  EXPECT_NE(run_tool(python, "block_length.py", folder.string(), folder), 0);
+  EXPECT_NE(test::read_bytes(folder / "log.txt").find("probes.csv"), std::string::npos)
+      << test::read_bytes(folder / "log.txt");
+  std::ofstream(folder / "probes.csv") << "time,h_gas_7.5\n0,1\n0.001,2\n0.002,3\n";
+  std::ofstream(folder / "summary.json") << "{}\n";
+  EXPECT_NE(run_tool(python, "block_length.py", folder.string(), folder), 0);
+  EXPECT_NE(test::read_bytes(folder / "log.txt").find("--start"), std::string::npos)
+      << test::read_bytes(folder / "log.txt");
+  EXPECT_NE(run_tool(python, "block_length.py", folder.string() + " --start 0 --blocks 0", folder),
+            0);
+  EXPECT_NE(test::read_bytes(folder / "log.txt").find("--blocks"), std::string::npos)
+      << test::read_bytes(folder / "log.txt");
 }
 
 }  // namespace
