@@ -136,7 +136,7 @@ struct TubeConfig {
   std::int64_t bins = 24;
   double statistics_start = 0;  // run-phase time from which the averages count [s]
   double probes_interval = 0;   // [s] between rows of probes.csv
-  double block_time = 0.5;      // [s] per block of the time averages' standard errors
+  double block_time = 1.0;      // [s] per block of the time averages' standard errors
 };
 
 struct CaseConfig {

@@ -630,9 +630,10 @@ std::vector<KeySpec> build_case_schema() {
        .type = K::number,
        .presence = P::defaulted,
        .description = "simulated time per block of the tube averages' standard errors (batch "
-                      "means; a block should outlast a few bubble periods) [s]",
+                      "means; a block should outlast the averages' correlation time: about 1 s "
+                      "in the full Case 1, tools/block_length.py) [s]",
        .range = greater_than(0),
-       .default_value = 0.5,
+       .default_value = 1.0,
        .bind = member(&CaseConfig::tube, &TubeConfig::block_time)},
   };
 }
