@@ -391,7 +391,7 @@ void CoupledSolver::step() {
             // Done before the gas (Cases 2-4: the gas is the longer part): sleep until it is
             // done rather than spin at the end of the sections (libgomp spins some 300,000
             // turns by default), which on a shared machine takes from the gas's core (Case 4's
-            // step -2%, docs/results.md, "Cost").
+            // step -1.5%, docs/results.md, "Cost").
             gas_done.wait(false, std::memory_order_acquire);
           },
           dem_failure);

@@ -278,6 +278,7 @@ TEST(BlockLength, StandardErrorOfSeriesOfKnownCorrelation) {
   EXPECT_EQ(line.substr(0, 13), "column,mean,s") << line;
   while (std::getline(lines, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
     std::vector<std::string> cells;
     std::stringstream cell_stream(line);
     for (std::string c; std::getline(cell_stream, c, ',');) cells.push_back(c);
