@@ -10,7 +10,8 @@ series' time is the simulated time, fill and settling included; the window is in
 time (the run phase, as `tube.statistics_start`): by default the run's statistics window from
 summary.json (tube.statistics_start to tube.statistics_end), shifted by its settle_time.
 
-For every probe column (solids fraction, h gas, h particle at each angle) and every block
+For every probe column (solids fraction, h gas, h particle at each angle, and their tube averages,
+the *_tube columns, in runs from session 14 on) and every block
 length B [s] (default 0.05 0.1 0.25 0.5 1 2): the series over the window cut into whole blocks
 of B, and the standard error of its mean, s_blocks / sqrt(n_blocks) (Flyvbjerg & Petersen 1989;
 empty below two blocks). Blocks shorter than the series' correlation time give too small an
@@ -19,7 +20,9 @@ level part is one that `tube.block_time` can take.
 
 Rows one probe interval apart are the series; a row less than half an interval after the row
 kept before it is a repeat and is dropped (runs before session 12 wrote some rows twice, one gas
-step apart). Needs only numpy.
+step apart). The run's first row, one gas step after it began, is usually less than an interval
+before the schedule's first whole interval: it is dropped without counting as a repeat. Needs
+only numpy.
 """
 
 import argparse
@@ -62,10 +65,14 @@ def read_series(path):
     if not spacing > 0:
         fail(f"{path}: the time column does not increase")
     keep = [0]
+    start_up = 0
     for i in range(1, len(data)):
         if data[i, 0] - data[keep[-1], 0] >= 0.5 * spacing:
             keep.append(i)
-    return names, data[keep], len(data) - len(keep)
+        elif i == 1:  # the start-up row, then the schedule's first: keep the schedule's
+            keep[0] = 1
+            start_up = 1
+    return names, data[keep], len(data) - len(keep) - start_up
 
 
 def standard_error(series, samples_per_block):

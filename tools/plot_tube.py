@@ -4,7 +4,8 @@
 Usage: plot_tube.py RUN_FOLDER
 
 Reads RUN_FOLDER/probes.csv (time, bed_temperature, then solids_fraction_A, h_gas_A, h_particle_A
-for each probe angle A) and RUN_FOLDER/tube_profile.csv ('#' comment line, then
+for each probe angle A, then, from session 14 on, the tube averages solids_fraction_tube,
+h_gas_tube, h_particle_tube, drawn dashed black) and RUN_FOLDER/tube_profile.csv ('#' comment line, then
 angle,solids_fraction,h_gas,h_particle), and summary.json for the statistics window if it is
 there; writes beside them:
   probes.png        the three quantities against time at each probe angle, three stacked panels;
@@ -75,7 +76,8 @@ def statistics_window(summary):
 def probe_angles(columns):
     """The probe angles [deg] named by the solids_fraction_A columns, in order."""
     prefix = "solids_fraction_"
-    return [name[len(prefix):] for name in columns if name.startswith(prefix)]
+    return [name[len(prefix):] for name in columns
+            if name.startswith(prefix) and name != prefix + "tube"]
 
 
 def plot_probes(run, summary):
@@ -91,11 +93,13 @@ def plot_probes(run, summary):
             name = f"{prefix}_{angle}"
             if name in columns:
                 ax.plot(time, columns[name], color=colour, lw=1.0, label=f"{angle}$^\\circ$")
+        if f"{prefix}_tube" in columns:  # the tube average (runs from session 14 on)
+            ax.plot(time, columns[f"{prefix}_tube"], color="k", lw=1.2, ls="--", label="tube")
         if window:
             ax.axvspan(*window, color="0.9", zorder=0)
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
-    axes[0].legend(title="angle", ncol=len(angles) or 1, fontsize=8, loc="upper center",
+    axes[0].legend(title="angle", ncol=len(angles) + 1, fontsize=8, loc="upper center",
                    bbox_to_anchor=(0.5, 1.32))
     axes[-1].set_xlabel("t [s]")
     title = f"{summary.get('case', run.name)}: at the probes around the tube"

@@ -30,11 +30,15 @@ const char* const residuals_header =
     "time,continuity_error,momentum_residual,pressure_residual,momentum_iterations,"
     "pressure_iterations";
 
-std::string probes_header() {
+// The probe angles' columns, then (unless `tube_columns` is false: probes.csv of a run before
+// session 14, which a resume goes on writing as it was) the tube averages of the same sample,
+// the values whose time averages are summary.json's tube figures.
+std::string probes_header(bool tube_columns) {
   std::string h = "time,bed_temperature";
   for (const double a : probe_angles) {
     h += fmt::format(",solids_fraction_{0:g},h_gas_{0:g},h_particle_{0:g}", a);
   }
+  if (tube_columns) h += ",solids_fraction_tube,h_gas_tube,h_particle_tube";
   return h;
 }
 
@@ -121,11 +125,13 @@ GasRun::GasRun(const CaseSetup& setup, dem::DemSolver& dem, const fs::path& outp
         tube_->blocks().forget();
       }
       next_probe_ = real_of(e, "tube/next_probe_time").at(0);
-      probes_.emplace(io::CsvSeries::resume(output / "probes.csv", probes_header(), time));
+      const fs::path probes = output / "probes.csv";
+      probes_tube_columns_ = io::CsvSeries::header_of(probes) != probes_header(false);
+      probes_.emplace(io::CsvSeries::resume(probes, probes_header(probes_tube_columns_), time));
     }
   } else {
     if (tube_) {
-      probes_.emplace(output / "probes.csv", probes_header());
+      probes_.emplace(output / "probes.csv", probes_header(true));
       next_probe_ = time;
     }
     snapshots_.maybe_write(time, solver_.time_step());
@@ -145,6 +151,10 @@ void GasRun::sample() {
       const auto b = static_cast<std::size_t>(tube_->bins().bin_of_angle(a));
       row += fmt::format(",{:.6g},{:.6g},{:.6g}", last_->solids_fraction[b], last_->h_gas[b],
                          last_->h_particle[b]);
+    }
+    if (probes_tube_columns_) {
+      row += fmt::format(",{:.6g},{:.6g},{:.6g}", tube_->tube_average(last_->solids_fraction),
+                         tube_->tube_average(last_->h_gas), tube_->tube_average(last_->h_particle));
     }
     probes_->append(row);
     const double every = setup_.config.tube->probes_interval;

@@ -57,6 +57,7 @@ class GasRun {
   SnapshotSeries snapshots_;
   io::CsvSeries residuals_;  // gas_residuals.csv: one row per gas step
   double next_probe_ = 0;
+  bool probes_tube_columns_ = true;  // probes.csv has the tube averages (not a legacy file)
   std::optional<coupling::TubeSample> last_;
   double output_seconds_ = 0;  // tube statistics, probes.csv and gas snapshots [s]
 };

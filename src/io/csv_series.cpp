@@ -85,6 +85,13 @@ CsvSeries CsvSeries::resume(const std::filesystem::path& path, const std::string
   return s;
 }
 
+std::string CsvSeries::header_of(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  if (!std::getline(in, line)) return {};
+  return line;
+}
+
 void CsvSeries::append(const std::string& row) {
   const std::string line = row + '\n';
   if (const int error = write_fully(fd_, line); error != 0) {

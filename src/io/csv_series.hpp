@@ -22,6 +22,9 @@ class CsvSeries {
   // series when the file does not exist. InputError when its header is another one.
   static CsvSeries resume(const std::filesystem::path& path, const std::string& header,
                           double time);
+  // The first line of the file at `path` (without its newline), empty when there is none: which
+  // layout an earlier run wrote, before resume().
+  static std::string header_of(const std::filesystem::path& path);
   ~CsvSeries();
   CsvSeries(CsvSeries&& other) noexcept;
   CsvSeries& operator=(CsvSeries&& other) noexcept;

@@ -209,6 +209,81 @@ void check_bit_identical_coupled_resume(int threads) {
 TEST(RunControl, CoupledResumeIsBitIdenticalOneThread) { check_bit_identical_coupled_resume(1); }
 TEST(RunControl, CoupledResumeIsBitIdenticalTwoThreads) { check_bit_identical_coupled_resume(2); }
 
+// probes.csv's last three columns are the tube averages of each sample: with a row every gas
+// step, their means over the statistics window are summary.json's tube figures (the same samples,
+// averaged over bins and time in the other order; both printed to 6 digits, hence 2e-5). A run
+// whose probes.csv has the layout before those columns (session 13 and earlier) resumes writing
+// that layout, its rows those of the new layout less the last three values.
+TEST(RunControl, ProbesCarryTheTubeAveragesOfTheSummary) {
+  const fs::path dir = test_folder();
+  write_bed(dir / "bed.h5", 2100);
+  std::string gas = coupled_gas;
+  gas.replace(gas.find("probes_interval: 2.0e-4"), 23, "probes_interval: 5.0e-5");
+  const fs::path c =
+      write_case(dir, "tube_columns", 0.003, gas + "checkpoint: {interval: 0.001, keep: 2}\n");
+  ASSERT_EQ(ember("run " + c.string() + " -o " + (dir / "full").string()).code, 0);
+
+  const auto rows = [](const fs::path& file) {
+    std::vector<std::vector<std::string>> out;
+    std::istringstream text(read_text(file));
+    for (std::string line; std::getline(text, line);) {
+      std::vector<std::string> cells;
+      std::istringstream row(line);
+      for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+      out.push_back(cells);
+    }
+    return out;
+  };
+  const auto table = rows(dir / "full/probes.csv");
+  ASSERT_GT(table.size(), 2U);
+  const std::vector<std::string> tail(table[0].end() - 3, table[0].end());
+  EXPECT_EQ(tail,
+            (std::vector<std::string>{"solids_fraction_tube", "h_gas_tube", "h_particle_tube"}));
+  std::array<double, 3> sum{};
+  int samples = 0;
+  for (std::size_t r = 1; r < table.size(); ++r) {
+    ASSERT_EQ(table[r].size(), table[0].size()) << r;
+    if (std::stod(table[r][0]) < 0.001 - 2.5e-5) continue;  // before statistics_start
+    for (std::size_t q = 0; q < 3; ++q) sum.at(q) += std::stod(table[r][table[r].size() - 3 + q]);
+    ++samples;
+  }
+  const std::string summary = read_text(dir / "full/summary.json");
+  const std::string tube = summary.substr(summary.find("\"tube\""));
+  const auto value = [&](const std::string& key) {
+    const auto at = tube.find("\"" + key + "\": ");
+    EXPECT_NE(at, std::string::npos) << key;
+    return std::stod(tube.substr(at + key.size() + 4));
+  };
+  EXPECT_EQ(samples, static_cast<int>(value("samples")));
+  const std::array<const char*, 3> keys{"solids_fraction", "h_gas", "h_particle"};
+  for (std::size_t q = 0; q < 3; ++q) {
+    const double expected = value(keys.at(q));
+    // The lattice bed leaves a gap around the tube: no particle touches it this early, h
+    // particle is 0 in both.
+    if (q < 2) {
+      EXPECT_GT(expected, 0.0) << keys.at(q);
+    }
+    EXPECT_NEAR(sum.at(q) / samples, expected, 2e-5 * expected) << keys.at(q);
+  }
+
+  // The legacy layout: the half run's probes.csv rewritten without the tube columns, resumed.
+  const fs::path split = dir / "split";
+  ASSERT_EQ(ember("run " + c.string() + " -o " + split.string() + " --until 0.0015").code, 4);
+  const auto strip = [](std::vector<std::string> cells) {
+    cells.resize(cells.size() - 3);
+    std::string line;
+    for (const auto& cell : cells) line += (line.empty() ? "" : ",") + cell;
+    return line + "\n";
+  };
+  std::string legacy, expected;
+  for (const auto& r : rows(split / "probes.csv")) legacy += strip(r);
+  std::ofstream(split / "probes.csv", std::ios::binary) << legacy;
+  const Result rest = ember("resume " + split.string());
+  ASSERT_EQ(rest.code, 0) << rest.output;
+  for (const auto& r : table) expected += strip(r);
+  EXPECT_EQ(read_text(split / "probes.csv"), expected);
+}
+
 // A checkpoint of another case, of another version of the same case, or damaged is refused
 // with exit code 2 and a message that says why; the folder's run is left as it was.
 TEST(RunControl, MismatchedCheckpointsAreRefused) {

@@ -243,7 +243,9 @@ TEST(BlockLength, StandardErrorOfSeriesOfKnownCorrelation) {
   {
     std::ofstream csv(folder / "probes.csv");
     csv << "time,bed_temperature,h_gas_7.5,solids_fraction_7.5\n";
-    // Before the window: values far off, which must not count.
+    // The run's first row, one gas step after its start, 0.3 ms before the schedule's first:
+    // dropped, not counted as a repeat. Before the window: values far off, which must not count.
+    csv << settle + start - 1.0 - 3e-4 << ",300,1e6,1e6\n";
     for (int i = 0; i < 1000; ++i) {
       csv << settle + start - 1.0 + i * interval << ",300,1e6,1e6\n";
     }
@@ -268,7 +270,8 @@ TEST(BlockLength, StandardErrorOfSeriesOfKnownCorrelation) {
       << test::read_bytes(folder / "log.txt");
   const std::string log = test::read_bytes(folder / "log.txt");
   EXPECT_NE(log.find("100000 rows"), std::string::npos) << log;
-  EXPECT_NE(log.find("repeated rows dropped"), std::string::npos) << log;
+  // i % 7 == 3 for i < 100,000: 14,286 repeats.
+  EXPECT_NE(log.find("(14286 repeated rows dropped)"), std::string::npos) << log;
 
   // column -> mean, then the errors for the five block lengths ("" for fewer than two blocks).
   std::map<std::string, std::vector<std::string>> rows;
