@@ -71,7 +71,7 @@ fs::path write_case(const fs::path& dir, const std::string& name, double end_tim
                     const std::string& run_extra = "") {
   fs::copy_file(fs::path(EMBER_SOURCE_DIR) / "cases/quick/bed_with_tube.geo",
                 dir / "bed_with_tube.geo", fs::copy_options::overwrite_existing);
-  const fs::path file = dir / (name + ".yaml");
+  fs::path file = dir / (name + ".yaml");
   std::ofstream(file) << "name: " << name << "\n"
                       << "mesh: {file: bed_with_tube.geo}\n"
                       << "walls: " << walls << "\n"
@@ -425,7 +425,7 @@ TEST(RunControl, SaveStateAndStopByControlFile) {
 // A case that fills its own bed of 300 beads (dropped from 45-75 mm above the floor, around
 // the tube), then runs 0.002 s; checkpoints every 0.02 s, so several fall within the fill.
 fs::path write_filling_case(const fs::path& dir, double settle_kinetic_energy = 2.0e-11) {
-  const fs::path c = write_case(dir, "filling", 0.002, "checkpoint: {interval: 0.02, keep: 3}\n");
+  fs::path c = write_case(dir, "filling", 0.002, "checkpoint: {interval: 0.02, keep: 3}\n");
   std::string text = read_text(c);
   const std::string from = "restart: {read: bed.h5}";
   text.replace(text.find(from), from.size(),

@@ -42,7 +42,8 @@ TEST(PlotBed, DrawsAPngFromOurVtpAndWalls) {
   // A little bed, 150 mm wide, with a temperature gradient to colour.
   dem::ParticleStore<2> particles;
   for (int i = 0; i < 400; ++i) {
-    const double x = 0.005 + 0.007 * (i % 20), y = 0.005 + 0.007 * (i / 20);
+    const int column = i % 20, row = i / 20;  // a lattice of 20 a row
+    const double x = 0.005 + 0.007 * column, y = 0.005 + 0.007 * row;
     particles.add(i, Vec2{{x, y}}, 0.003, 1e-4, 1e-10, 0.08, 273.0 + 100.0 * y / 0.14);
   }
   write_particles_vtp(folder / "p.vtp", particles, 0.5);
@@ -87,14 +88,16 @@ TEST(PlotBed, DrawsGasArrowsFromOurVtu) {
   const auto folder = test::fresh_folder();
   dem::ParticleStore<2> particles;
   for (int i = 0; i < 100; ++i) {
-    const double x = 0.005 + 0.007 * (i % 20), y = 0.005 + 0.007 * (i / 20);
+    const int column = i % 20, row = i / 20;  // a lattice of 20 a row
+    const double x = 0.005 + 0.007 * column, y = 0.005 + 0.007 * row;
     particles.add(i, Vec2{{x, y}}, 0.003, 1e-4, 1e-10, 0.08, 273.0 + 100.0 * y / 0.14);
   }
   write_particles_vtp(folder / "p.vtp", particles, 0.5);
   const mesh::Mesh m = mesh::make_rectangle_mesh(15, 20, 0.15, 0.2);
   std::vector<double> u_x, u_y;
-  for (int c = 0; c < m.n_cells(); ++c) {  // a swirl: every arrow a different direction
-    const double x = 0.01 * (c % 15) - 0.07, y = 0.01 * (c / 15) - 0.1;
+  for (int c = 0; c < m.n_cells(); ++c) {     // a swirl: every arrow a different direction
+    const int column = c % 15, row = c / 15;  // cells of 15 a row
+    const double x = 0.01 * column - 0.07, y = 0.01 * row - 0.1;
     u_x.push_back(-10.0 * y);
     u_y.push_back(10.0 * x);
   }
