@@ -5,9 +5,11 @@
 #include <fstream>
 #include <iomanip>
 #include <map>
+#include <numbers>
 #include <random>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "io/segments_csv.hpp"
@@ -331,6 +333,72 @@ TEST(BlockLength, MissingSeriesOrWindowIsAnError) {
             0);
   EXPECT_NE(test::read_bytes(folder / "log.txt").find("--blocks"), std::string::npos)
       << test::read_bytes(folder / "log.txt");
+}
+
+// tools/near_tube.py: the beads within the gap of the tube's circle and in the sector, from a run
+// folder's window (particles.pvd from settle_time + statistics_start, a repeat one gas step
+// after a snapshot dropped) or from .vtp files. Expected values: the beads placed here.
+TEST(NearTube, CountsTheBeadsBesideTheTubeAndTheirTemperatureAndSpeed) {
+  const std::string python = python_with_matplotlib();
+  if (python.empty()) GTEST_SKIP() << "no python3 with numpy";
+  const auto folder = test::fresh_folder();
+  const double cx = 0.075, cy = 0.08, big_r = 0.02, r = 5e-4;
+  // One snapshot: at `temperature`, beads at gap `gap` [m] from the tube at these angles
+  // (clockwise from the top), speed 0.1 m/s; and one far above the tube, at 500 K.
+  const auto snapshot = [&](const std::string& name, double time, double temperature) {
+    dem::ParticleStore<2> p;
+    const std::vector<std::pair<double, double>> beads{{0.0, 0.0},   {20.0, 5e-5}, {-25.0, 0.0},
+                                                       {10.0, 3e-4}, {90.0, 0.0},  {180.0, 0.0}};
+    int id = 0;
+    for (const auto& [degrees, gap] : beads) {
+      const double a = degrees * std::numbers::pi / 180.0, d = big_r + r + gap;
+      p.add(id++, Vec2{{cx + d * std::sin(a), cy + d * std::cos(a)}}, r, 1e-6, 1e-13, 1e-3,
+            degrees == 90.0 ? 280.0 : temperature);
+      p.v[0].back() = 0.06;
+      p.v[1].back() = -0.08;
+    }
+    p.add(id, Vec2{{cx, cy + 0.05}}, r, 1e-6, 1e-13, 1e-3, 500.0);
+    write_particles_vtp(folder / name, p, time);
+  };
+  // The top sector (-30 to 30 deg) within 0.1 mm: the beads at 0, 20 and -25 deg, not the one
+  // 0.3 mm off at 10 deg.
+  snapshot("a.vtp", 1.0, 300.0);
+  ASSERT_EQ(run_tool(python, "near_tube.py", (folder / "a.vtp").string(), folder), 0)
+      << test::read_bytes(folder / "log.txt");
+  std::string log = test::read_bytes(folder / "log.txt");
+  EXPECT_NE(log.find("beads 3\n"), std::string::npos) << log;
+  EXPECT_NE(log.find("temperature 300 K"), std::string::npos) << log;
+  EXPECT_NE(log.find("speed 0.1 m/s"), std::string::npos) << log;
+  // The side (60-120 deg): the bead at 280 K; a wider gap takes the 10 deg bead too.
+  ASSERT_EQ(
+      run_tool(python, "near_tube.py", (folder / "a.vtp").string() + " --sector 60 120", folder),
+      0);
+  EXPECT_NE(test::read_bytes(folder / "log.txt").find("temperature 280 K"), std::string::npos);
+  ASSERT_EQ(run_tool(python, "near_tube.py", (folder / "a.vtp").string() + " --gap 4e-4", folder),
+            0);
+  EXPECT_NE(test::read_bytes(folder / "log.txt").find("beads 4\n"), std::string::npos);
+
+  // A run folder: the window starts at 0.5 + 1 s; its snapshots at 300 and 320 K, one repeat.
+  snapshot("b.vtp", 1.6, 320.0);
+  snapshot("c.vtp", 1.60005, 999.0);
+  snapshot("early.vtp", 1.4, 999.0);
+  std::ofstream(folder / "particles.pvd")
+      << "<VTKFile type=\"Collection\"><Collection>\n"
+         "<DataSet timestep=\"1.4\" group=\"\" part=\"0\" file=\"early.vtp\"/>\n"
+         "<DataSet timestep=\"1.5\" group=\"\" part=\"0\" file=\"a.vtp\"/>\n"
+         "<DataSet timestep=\"1.6\" group=\"\" part=\"0\" file=\"b.vtp\"/>\n"
+         "<DataSet timestep=\"1.60005\" group=\"\" part=\"0\" file=\"c.vtp\"/>\n"
+         "</Collection></VTKFile>\n";
+  std::ofstream(folder / "summary.json")
+      << "{\"settle_time\": 0.5, \"tube\": {\"statistics_start\": 1.0}}\n";
+  ASSERT_EQ(run_tool(python, "near_tube.py", folder.string(), folder), 0)
+      << test::read_bytes(folder / "log.txt");
+  log = test::read_bytes(folder / "log.txt");
+  EXPECT_NE(log.find("2 snapshots"), std::string::npos) << log;
+  EXPECT_NE(log.find("temperature 310 K"), std::string::npos) << log;
+
+  EXPECT_NE(run_tool(python, "near_tube.py", (folder / "none.vtp").string(), folder), 0);
+  EXPECT_NE(test::read_bytes(folder / "log.txt").find("none.vtp"), std::string::npos);
 }
 
 }  // namespace

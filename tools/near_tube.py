@@ -1,0 +1,119 @@
+#!/usr/bin/env python3
+"""The beads beside the tube in a run's particle snapshots: how many, how warm, how fast.
+
+Usage:
+    near_tube.py RUN_FOLDER [--centre X Y] [--radius R] [--gap G] [--sector A B]
+    near_tube.py SNAPSHOT.vtp [SNAPSHOT.vtp ...] [the same options]
+
+A bead counts when its surface is within G [m] of the tube's circle (default 1e-4 m: a tenth of a
+bead, more than the 1.6 um that the mesh's polygon lies inside the circle, so the count does not
+hang on which contact the polygon makes) and its angle, clockwise from the top of the tube as the
+tube bins (docs/coupling.md), lies in the sector from A to B degrees (default -30 30: the top;
+A > B wraps through 0). For every snapshot the beads in the sector give a count, a mean
+temperature [K] and a mean speed [m/s]; printed are the means of these over the snapshots that
+have beads there (the count over all of them).
+
+With RUN_FOLDER the snapshots are those of its particles.pvd from the statistics window of
+summary.json on (settle_time + tube.statistics_start, in the snapshots' simulated time), a
+repeat less than half an interval after the snapshot before it dropped; with .vtp files, those
+files. The tube defaults to the paper's cases (cases/paper: centre 0.075
+0.08 m, radius 0.02 m). It explains what the tube's particle-tube h sees: beads that rest on
+the tube warm towards it and carry less heat away (docs/results.md, the full Case 4). Needs
+only numpy (it reads the .vtp with plot_bed.py's reader).
+"""
+
+import argparse
+import json
+import math
+import pathlib
+import re
+import sys
+
+import numpy as np
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from plot_bed import read_vtp  # noqa: E402
+
+
+def fail(message):
+    print(f"near_tube.py: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
+def window_snapshots(run):
+    """The .vtp files of RUN/particles.pvd from the statistics window's start on."""
+    try:
+        summary = json.loads((run / "summary.json").read_text())
+        series = (run / "particles.pvd").read_text()
+    except OSError as e:
+        fail(f"cannot read {e.filename}: {e.strerror}")
+    except json.JSONDecodeError as e:
+        fail(f"{run / 'summary.json'}: not JSON ({e})")
+    tube = summary.get("tube") or {}
+    if "statistics_start" not in tube:
+        fail(f"{run / 'summary.json'} has no tube.statistics_start (a run without a tube?)")
+    start = float(summary.get("settle_time") or 0.0) + float(tube["statistics_start"])
+    entries = [(float(t), run / f)
+               for t, f in re.findall(r'timestep="([^"]*)"[^>]*file="([^"]*)"', series)
+               if float(t) >= start - 1e-9]
+    if not entries:
+        fail(f"{run / 'particles.pvd'}: no snapshot at or after {start:g} s")
+    # A snapshot less than half the usual interval after the one kept before it is a repeat
+    # (runs before session 12 wrote some twice, one gas step apart): dropped.
+    times = np.array([t for t, _ in entries])
+    spacing = float(np.median(np.diff(times))) if len(times) > 1 else 0.0
+    kept = [entries[0]]
+    for t, f in entries[1:]:
+        if t - kept[-1][0] >= 0.5 * spacing:
+            kept.append((t, f))
+    return [f for _, f in kept]
+
+
+def in_sector(angle, sector):
+    low, high = (a % 360.0 for a in sector)
+    return (angle >= low) & (angle <= high) if low <= high else (angle >= low) | (angle <= high)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("paths", nargs="+", help="a run folder, or .vtp snapshots")
+    parser.add_argument("--centre", type=float, nargs=2, default=[0.075, 0.08], metavar=("X", "Y"))
+    parser.add_argument("--radius", type=float, default=0.02)
+    parser.add_argument("--gap", type=float, default=1e-4)
+    parser.add_argument("--sector", type=float, nargs=2, default=[-30.0, 30.0], metavar=("A", "B"))
+    args = parser.parse_args()
+    if not args.radius > 0:
+        fail(f"--radius must be > 0, got {args.radius}")
+    if not args.gap >= 0:
+        fail(f"--gap must be >= 0, got {args.gap}")
+
+    paths = [pathlib.Path(p) for p in args.paths]
+    files = window_snapshots(paths[0]) if len(paths) == 1 and paths[0].is_dir() else paths
+    counts, temperatures, speeds = [], [], []
+    for f in files:
+        if not f.is_file():
+            fail(f"no snapshot {f}")
+        p = read_vtp(f)
+        for name in ("Points", "diameter", "temperature", "velocity"):
+            if name not in p:
+                fail(f"{f}: no '{name}' array")
+        dx = p["Points"][:, 0] - args.centre[0]
+        dy = p["Points"][:, 1] - args.centre[1]
+        gap = np.hypot(dx, dy) - args.radius - 0.5 * p["diameter"]
+        angle = np.degrees(np.arctan2(dx, dy)) % 360.0  # clockwise from the top
+        near = (gap <= args.gap) & in_sector(angle, args.sector)
+        counts.append(int(near.sum()))
+        if near.any():
+            temperatures.append(float(p["temperature"][near].mean()))
+            v = p["velocity"][near]
+            speeds.append(float(np.hypot(v[:, 0], v[:, 1]).mean()))
+
+    print(f"{len(files)} snapshots; beads within {args.gap:g} m of the tube, "
+          f"{args.sector[0]:g} to {args.sector[1]:g} deg:")
+    print(f"beads {np.mean(counts):.4g}")
+    print(f"temperature {np.mean(temperatures) if temperatures else math.nan:.6g} K")
+    print(f"speed {np.mean(speeds) if speeds else math.nan:.4g} m/s")
+
+
+if __name__ == "__main__":
+    main()
