@@ -7,10 +7,13 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "io/checkpoint.hpp"
@@ -70,6 +73,86 @@ TEST(QuickCase, ResumedRunIsBitIdentical) {
        {"probes.csv", "tube_profile.csv", "gas_residuals.csv", "gas.pvd", "particles.pvd"}) {
     EXPECT_EQ(read_text(dir / "full" / file), read_text(dir / "split" / file)) << file;
   }
+}
+
+// The README's quick case run whole (as tools/quickstart.sh does), its outputs within physical
+// bounds (issue 4): every solids fraction of probes.csv and tube_profile.csv in [0, 0.65] (a
+// random close packing of discs covers some 0.82 of the plane, but a bin's cells next to the
+// tube are never that full; 0.65 is the bound the issue sets), h gas positive and finite, h
+// particle finite and not negative (zero where no bead touches a bin), T_bed between the inlet's
+// 273 K and the tube's 373 K; and no particle lost: the last snapshot holds the 3,000 beads of
+// the fill, the checkpoint the same ids.
+TEST(QuickCase, OutputsHoldPhysicalBounds) {
+  const fs::path dir = test_folder();
+  const fs::path out = dir / "run";
+  const Result r = ember("run " + quick_case + " -o " + out.string() + one_thread, passive);
+  ASSERT_EQ(r.code, 0) << r.output;
+
+  // The columns of a CSV file (first line the header, '#' lines skipped), by name.
+  const auto columns = [](const fs::path& file) {
+    std::istringstream in(read_text(file));
+    std::vector<std::pair<std::string, std::vector<double>>> table;
+    for (std::string line; std::getline(in, line);) {
+      if (line.empty() || line[0] == '#') continue;
+      const bool header = table.empty();
+      std::istringstream row(line);
+      std::size_t k = 0;
+      for (std::string cell; std::getline(row, cell, ','); ++k) {
+        if (header) {
+          table.emplace_back(cell, std::vector<double>{});
+        } else {
+          table.at(k).second.push_back(std::stod(cell));
+        }
+      }
+    }
+    return table;
+  };
+  const auto check = [](const std::string& file, const std::string& name,
+                        const std::vector<double>& v) {
+    ASSERT_FALSE(v.empty()) << file << " " << name;
+    for (const double x : v) {
+      ASSERT_TRUE(std::isfinite(x)) << file << " " << name;
+      if (name.starts_with("solids_fraction")) {
+        ASSERT_GE(x, 0.0) << file << " " << name;
+        ASSERT_LE(x, 0.65) << file << " " << name;
+      } else if (name.starts_with("h_gas")) {
+        ASSERT_GT(x, 0.0) << file << " " << name;
+      } else if (name.starts_with("h_particle")) {
+        ASSERT_GE(x, 0.0) << file << " " << name;
+      } else if (name == "bed_temperature") {
+        ASSERT_GE(x, 273.0) << file;
+        ASSERT_LE(x, 373.0) << file;
+      }
+    }
+  };
+  int checked = 0;
+  for (const char* file : {"probes.csv", "tube_profile.csv"}) {
+    for (const auto& [name, v] : columns(out / file)) {
+      check(file, name, v);
+      checked += name.starts_with("solids_fraction") || name.starts_with("h_") ? 1 : 0;
+    }
+  }
+  // probes.csv: 3 quantities at 5 angles and on the tube; tube_profile.csv: 3 per bin.
+  EXPECT_EQ(checked, 18 + 3);
+  // The particle-tube h is not zero everywhere: beads do reach the tube.
+  const auto profile = columns(out / "tube_profile.csv");
+  double h_particle = 0;
+  for (const auto& [name, v] : profile) {
+    if (name == "h_particle") {
+      for (const double x : v) h_particle = std::max(h_particle, x);
+    }
+  }
+  EXPECT_GT(h_particle, 0.0);
+
+  const auto snapshots = io::PvdSeries::resume(out / "particles.pvd").entries();
+  ASSERT_FALSE(snapshots.empty());
+  const std::string last = read_text(out / snapshots.back().file);
+  EXPECT_NE(last.find("NumberOfPoints=\"3000\""), std::string::npos);
+  const io::CheckpointData c = io::read_checkpoint(io::list_checkpoints(out).back());
+  ASSERT_EQ(c.restart.particles.size(), 3000U);
+  std::vector<std::int64_t> ids = c.restart.particles.id;
+  std::sort(ids.begin(), ids.end());
+  EXPECT_EQ(std::unique(ids.begin(), ids.end()), ids.end());
 }
 
 // Save-state by SIGUSR1 and by a `save_state` file write a checkpoint and go on; stop by
