@@ -7,6 +7,7 @@
 #include <Eigen/SparseLU>
 #include <algorithm>
 #include <array>
+#include <cstdint>
 #include <span>
 #include <type_traits>
 
@@ -54,6 +55,40 @@ class EigenIterativeSolver final : public LinearSolver {
  private:
   LinearSolverSettings settings_;
   EigenSolver solver_;
+};
+
+// Eigen's SimplicialLDLT (AMD ordering, the lower triangle read) with the matrix's symmetric
+// permutation P A P^T done by a gather through a map built once per pattern, in place of
+// Eigen's per-factorisation twist (a counting pass, a scatter and a temporary matrix: some 11% of
+// the factorisation on the coupled beds' pressure matrix). The permuted matrix has the values
+// Eigen's twist gives, where it puts them, so the factors are the same to the bit.
+class PermutedLdlt : public Eigen::SimplicialLDLT<SparseMatrix> {
+ public:
+  void analyzePattern(const SparseMatrix& a) {
+    Eigen::SimplicialLDLT<SparseMatrix>::analyzePattern(a);
+    // Eigen's own twist applied to the entries' positions in a (exact as doubles).
+    SparseMatrix positions = a;
+    for (Eigen::Index k = 0; k < positions.nonZeros(); ++k) {
+      positions.valuePtr()[k] = static_cast<double>(k);
+    }
+    permuted_.resize(a.rows(), a.cols());
+    permuted_.selfadjointView<Eigen::Upper>() =
+        positions.selfadjointView<Eigen::Lower>().twistedBy(m_P);
+    source_.resize(static_cast<std::size_t>(permuted_.nonZeros()));
+    for (std::size_t j = 0; j < source_.size(); ++j) {
+      source_[j] = static_cast<std::int32_t>(permuted_.valuePtr()[j]);
+    }
+  }
+  void factorize(const SparseMatrix& a) {
+    double* to = permuted_.valuePtr();
+    const double* from = a.valuePtr();
+    for (std::size_t j = 0; j < source_.size(); ++j) to[j] = from[source_[j]];
+    factorize_preordered<true>(permuted_);
+  }
+
+ private:
+  SparseMatrix permuted_;             // P A P^T, upper triangle
+  std::vector<std::int32_t> source_;  // entry j of permuted_ is entry source_[j] of A
 };
 
 // Sparse direct factorisation. The fill-reducing ordering and symbolic analysis are done once
@@ -238,7 +273,7 @@ const std::array<Entry, 8> kSolvers{{
     {"bicgstab_dilu", make<Eigen::BiCGSTAB<SparseMatrix, DiluPreconditioner>>},
     {"cg_ic", make<Eigen::ConjugateGradient<SparseMatrix, kFull, Ic>>},
     {"cg_diagonal", make<Eigen::ConjugateGradient<SparseMatrix, kFull, Jacobi>>},
-    {"direct_ldlt", make_direct<Eigen::SimplicialLDLT<SparseMatrix>>},
+    {"direct_ldlt", make_direct<PermutedLdlt>},
     {"direct_lu", make_direct<Eigen::SparseLU<SparseMatrix>>},
     {"cg_lagged_cholesky",
      [](const LinearSolverSettings& s) -> std::unique_ptr<LinearSolver> {

@@ -5,6 +5,8 @@
 
 #include <Eigen/Dense>
 #include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCholesky>
+#include <cmath>
 
 #include "cfd/boundary_condition.hpp"
 #include "cfd/dilu_preconditioner.hpp"
@@ -123,6 +125,38 @@ TEST(LinearSolver, KrylovSolversTakeEachNewMatrixOfTheSamePattern) {
       solver->solve(*a, b, x, "test");
       EXPECT_LE((b - *a * x).norm(), 1.01e-10 * b.norm()) << name;
     }
+  }
+}
+
+// direct_ldlt permutes the matrix through a map made once per pattern instead of Eigen's twist
+// at every factorisation: its solutions are Eigen's SimplicialLDLT's (AMD ordering) to the bit,
+// for two matrices of one pattern with other values (the second, where a stale map would show,
+// a Poisson problem with diffusivities varying by a factor of 5), solved in turn.
+TEST(LinearSolver, DirectLdltIsEigensSimplicialLdltToTheBit) {
+  const mesh::Mesh m = testing::distorted_mesh(16);
+  SparsityPattern pattern(m);
+  const Vector b = Vector::LinSpaced(m.n_cells(), 1.0, 3.0);
+  SparseMatrix first = pattern.make_matrix(), second = pattern.make_matrix();
+  pattern.fill(poisson(m), first);
+  {
+    LinearSystem sys(m);
+    BoundaryCoefficients bc(m);
+    for (int f = m.n_internal_faces(); f < m.n_faces(); ++f) {
+      bc.set_fixed_value(f - m.n_internal_faces(), boundary_delta(m, f), 0.0);
+    }
+    std::vector<double> gamma(m.n_faces());
+    for (int f = 0; f < m.n_faces(); ++f) gamma[f] = 1.0 + 4.0 * std::abs(std::sin(0.37 * f));
+    add_diffusion(m, gamma, bc, {}, sys);
+    pattern.fill(sys, second);
+  }
+  auto solver = make_linear_solver({"direct_ldlt", 1e-10, 1});
+  for (const SparseMatrix* a : {&first, &second, &first}) {
+    Eigen::SimplicialLDLT<SparseMatrix> eigen(*a);
+    ASSERT_EQ(eigen.info(), Eigen::Success);
+    const Vector expected = eigen.solve(b);
+    Vector x = Vector::Zero(m.n_cells());
+    solver->solve(*a, b, x, "test");
+    EXPECT_EQ((x - expected).cwiseAbs().maxCoeff(), 0.0);
   }
 }
 
