@@ -11,7 +11,10 @@ hang on which contact the polygon makes) and its angle, clockwise from the top o
 tube bins (docs/coupling.md), lies in the sector from A to B degrees (default -30 30: the top;
 A > B wraps through 0). For every snapshot the beads in the sector give a count, a mean
 temperature [K] and a mean speed [m/s]; printed are the means of these over the snapshots that
-have beads there (the count over all of them).
+have beads there (the count over all of them). With the tube's segments (--walls, by default
+RUN_FOLDER/walls.csv) also their contacts on the mesh's polygon, as the DEM takes them (Eqs.
+16-17): how many touch, the mean contact radius, the contact conduction 2 k a (T_wall - T) and
+the particle-tube h it makes over the sector's tube surface (R x angle x d_p) and T_wall - T_bed.
 
 With RUN_FOLDER the snapshots are those of its particles.pvd from the statistics window of
 summary.json on (settle_time + tube.statistics_start, in the snapshots' simulated time), a
@@ -69,6 +72,28 @@ def window_snapshots(run):
     return [f for _, f in kept]
 
 
+def tube_segments(path, name):
+    """(start points, end points) of the wall `name` in a walls.csv (x0,y0,x1,y1,wall)."""
+    try:
+        rows = [line.strip().split(",") for line in open(path)][1:]
+    except OSError as e:
+        fail(f"cannot read {path}: {e.strerror}")
+    segments = np.array([[float(v) for v in r[:4]] for r in rows if len(r) == 5 and r[4] == name])
+    if len(segments) == 0:
+        fail(f"{path}: no segment of the wall '{name}'")
+    return segments[:, :2], segments[:, 2:]
+
+
+def distance_to_segments(points, a, b):
+    """Each point's distance to the nearest of the segments a-b."""
+    ab = b - a
+    length2 = np.maximum((ab * ab).sum(axis=1), 1e-300)
+    rel = points[:, None, :] - a[None, :, :]
+    t = np.clip((rel * ab[None, :, :]).sum(axis=2) / length2[None, :], 0.0, 1.0)
+    nearest = a[None, :, :] + t[:, :, None] * ab[None, :, :]
+    return np.sqrt(((points[:, None, :] - nearest) ** 2).sum(axis=2)).min(axis=1)
+
+
 def in_sector(angle, sector):
     low, high = (a % 360.0 for a in sector)
     return (angle >= low) & (angle <= high) if low <= high else (angle >= low) | (angle <= high)
@@ -81,6 +106,14 @@ def main():
     parser.add_argument("--radius", type=float, default=0.02)
     parser.add_argument("--gap", type=float, default=1e-4)
     parser.add_argument("--sector", type=float, nargs=2, default=[-30.0, 30.0], metavar=("A", "B"))
+    parser.add_argument("--walls", help="walls.csv: the tube's segments, for the contacts "
+                        "(default RUN_FOLDER/walls.csv)")
+    parser.add_argument("--tube-wall", default="tube", help="the tube's wall in walls.csv")
+    parser.add_argument("--wall-temperature", type=float, default=373.0, help="T_wall [K]")
+    parser.add_argument("--conductivity", type=float, default=0.77,
+                        help="contact.wall_conductivity [W/m/K] (the cases': the beads' 0.77)")
+    parser.add_argument("--bed-temperature", type=float,
+                        help="T_bed [K] (default summary.json's tube.bed_temperature)")
     args = parser.parse_args()
     if not args.radius > 0:
         fail(f"--radius must be > 0, got {args.radius}")
@@ -88,8 +121,16 @@ def main():
         fail(f"--gap must be >= 0, got {args.gap}")
 
     paths = [pathlib.Path(p) for p in args.paths]
-    files = window_snapshots(paths[0]) if len(paths) == 1 and paths[0].is_dir() else paths
+    run = paths[0] if len(paths) == 1 and paths[0].is_dir() else None
+    files = window_snapshots(run) if run else paths
+    walls = args.walls or (run / "walls.csv" if run and (run / "walls.csv").exists() else None)
+    segments = tube_segments(walls, args.tube_wall) if walls else None
+    bed_temperature = args.bed_temperature
+    if bed_temperature is None and run:
+        tube = json.loads((run / "summary.json").read_text()).get("tube") or {}
+        bed_temperature = tube.get("bed_temperature")
     counts, temperatures, speeds = [], [], []
+    touching, radii, conduction = [], [], []
     for f in files:
         if not f.is_file():
             fail(f"no snapshot {f}")
@@ -107,12 +148,34 @@ def main():
             temperatures.append(float(p["temperature"][near].mean()))
             v = p["velocity"][near]
             speeds.append(float(np.hypot(v[:, 0], v[:, 1]).mean()))
+        if segments is not None:
+            # Eqs. 16-17 on the mesh's polygon: contact radius a^2 = r^2 - dist^2.
+            r = 0.5 * p["diameter"][near]
+            dist = distance_to_segments(p["Points"][near, :2], *segments) if near.any() else r
+            touch = dist < r
+            a = np.sqrt(np.maximum(r[touch] ** 2 - dist[touch] ** 2, 0.0))
+            touching.append(int(touch.sum()))
+            radii.extend(a.tolist())
+            depth = float(p["diameter"][0])
+            conduction.append(float((2 * args.conductivity * a *
+                                     (args.wall_temperature - p["temperature"][near][touch])).sum()))
 
     print(f"{len(files)} snapshots; beads within {args.gap:g} m of the tube, "
           f"{args.sector[0]:g} to {args.sector[1]:g} deg:")
     print(f"beads {np.mean(counts):.4g}")
     print(f"temperature {np.mean(temperatures) if temperatures else math.nan:.6g} K")
     print(f"speed {np.mean(speeds) if speeds else math.nan:.4g} m/s")
+    if segments is not None:
+        print(f"touching the tube's polygon {np.mean(touching):.4g}, contact radius "
+              f"{1e6 * np.mean(radii) if radii else math.nan:.4g} um")
+        low, high = (a % 360.0 for a in args.sector)
+        span = (high - low) % 360.0 or 360.0
+        arc = args.radius * math.radians(span) * depth  # the sector's tube surface [m^2]
+        heat = np.mean(conduction)
+        print(f"contact conduction {heat:.4g} W (Eqs. 16-17)")
+        if bed_temperature is not None:
+            h = heat / (arc * (args.wall_temperature - bed_temperature))
+            print(f"h particle {h:.4g} W/m2/K (T_bed {bed_temperature:.6g} K)")
 
 
 if __name__ == "__main__":

@@ -335,9 +335,10 @@ TEST(BlockLength, MissingSeriesOrWindowIsAnError) {
       << test::read_bytes(folder / "log.txt");
 }
 
-// tools/near_tube.py: the beads within the gap of the tube's circle and in the sector, from a run
-// folder's window (particles.pvd from settle_time + statistics_start, a repeat one gas step
-// after a snapshot dropped) or from .vtp files. Expected values: the beads placed here.
+// tools/near_tube.py: the beads within the gap of the tube's circle and in the sector, and their
+// contacts on the tube's polygon (walls.csv), from a run folder's window (particles.pvd from
+// settle_time + statistics_start, a repeat one gas step after a snapshot dropped) or from .vtp
+// files. Expected values: the beads placed here.
 TEST(NearTube, CountsTheBeadsBesideTheTubeAndTheirTemperatureAndSpeed) {
   const std::string python = python_with_matplotlib();
   if (python.empty()) GTEST_SKIP() << "no python3 with numpy";
@@ -396,6 +397,50 @@ TEST(NearTube, CountsTheBeadsBesideTheTubeAndTheirTemperatureAndSpeed) {
   log = test::read_bytes(folder / "log.txt");
   EXPECT_NE(log.find("2 snapshots"), std::string::npos) << log;
   EXPECT_NE(log.find("temperature 310 K"), std::string::npos) << log;
+
+  // The contacts on the mesh's polygon (walls.csv: a 360-gon on the circle, vertices at whole
+  // degrees): two beads at 300 K pressed 2 um into the middles of two segments (0.5 and -10.5
+  // deg), so a^2 = r^2 - (r - 2 um)^2 (Eqs. 16-17); one on the circle, not touching the
+  // polygon inside it. Conduction 2 k a (T_wall - T) each, h over the sector's surface
+  // (R x 60 deg x d) and T_wall - T_bed.
+  {
+    std::ofstream walls(folder / "walls.csv");
+    walls << std::setprecision(17) << "x0,y0,x1,y1,wall\n";
+    for (int k = 0; k < 360; ++k) {
+      const double a0 = k * std::numbers::pi / 180.0, a1 = (k + 1) * std::numbers::pi / 180.0;
+      walls << cx + big_r * std::sin(a0) << "," << cy + big_r * std::cos(a0) << ","
+            << cx + big_r * std::sin(a1) << "," << cy + big_r * std::cos(a1) << ",tube\n";
+    }
+    walls << "0,0,0.15,0,inlet\n";
+    dem::ParticleStore<2> p;
+    const double inner = big_r * std::cos(0.5 * std::numbers::pi / 180.0);  // mid-segment
+    int id = 0;
+    for (const double degrees : {0.5, -10.5}) {
+      const double a = degrees * std::numbers::pi / 180.0, d = inner + r - 2e-6;
+      p.add(id++, Vec2{{cx + d * std::sin(a), cy + d * std::cos(a)}}, r, 1e-6, 1e-13, 1e-3, 300.0);
+    }
+    p.add(id, Vec2{{cx, cy + big_r + r}}, r, 1e-6, 1e-13, 1e-3, 300.0);
+    write_particles_vtp(folder / "pressed.vtp", p, 0.0);
+  }
+  ASSERT_EQ(run_tool(python, "near_tube.py",
+                     (folder / "pressed.vtp").string() + " --walls " +
+                         (folder / "walls.csv").string() + " --bed-temperature 273",
+                     folder),
+            0)
+      << test::read_bytes(folder / "log.txt");
+  log = test::read_bytes(folder / "log.txt");
+  const double a = std::sqrt(r * r - (r - 2e-6) * (r - 2e-6));
+  const double heat = 2 * 2 * 0.77 * a * (373.0 - 300.0);
+  const double h = heat / (big_r * std::numbers::pi / 3 * 2 * r * (373.0 - 273.0));
+  const auto printed = [&](const std::string& key) {
+    const auto at = log.find(key);
+    EXPECT_NE(at, std::string::npos) << key << "\n" << log;
+    return at == std::string::npos ? 0.0 : std::stod(log.substr(at + key.size()));
+  };
+  EXPECT_NE(log.find("touching the tube's polygon 2,"), std::string::npos) << log;
+  EXPECT_NEAR(printed("contact radius "), 1e6 * a, 1e-3 * 1e6 * a);
+  EXPECT_NEAR(printed("contact conduction "), heat, 1e-3 * heat);
+  EXPECT_NEAR(printed("h particle "), h, 1e-3 * h);
 
   EXPECT_NE(run_tool(python, "near_tube.py", (folder / "none.vtp").string(), folder), 0);
   EXPECT_NE(test::read_bytes(folder / "log.txt").find("none.vtp"), std::string::npos);
