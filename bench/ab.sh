@@ -3,7 +3,8 @@
 # each part's own time per round, the medians, B against A, and whether the two give the same
 # bits (the last rows of probes.csv). The way every speed change in docs/results.md ("Cost")
 # was measured: this machine's speed swings by 20-30% within minutes, so only runs in turns
-# compare, and on one thread (the default) the parts' own times repeat to within 1%.
+# compare. On one thread (the default) the parts' own times usually repeat to within 1-2%, but
+# the host can still slow a round by 20%: a gain counts when it holds with A and B swapped too.
 #
 #   bash bench/ab.sh BIN_A BIN_B [--case FILE] [--until SECONDS] [--rounds N] [--threads T]
 #
