@@ -27,12 +27,14 @@ only numpy.
 
 import argparse
 import csv
-import json
 import math
 import pathlib
 import sys
 
 import numpy as np
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from run_folder import kept_after_repeats, read_summary  # noqa: E402
 
 DEFAULT_BLOCKS = [0.05, 0.1, 0.25, 0.5, 1.0, 2.0]
 PREFIXES = ("solids_fraction_", "h_gas_", "h_particle_")
@@ -61,18 +63,10 @@ def read_series(path):
         fail(f"{path}: {e}")
     if data.shape[1] != len(names):
         fail(f"{path}: {data.shape[1]} values a row against {len(names)} names")
-    spacing = np.median(np.diff(data[:, 0]))
-    if not spacing > 0:
+    if not np.median(np.diff(data[:, 0])) > 0:
         fail(f"{path}: the time column does not increase")
-    keep = [0]
-    start_up = 0
-    for i in range(1, len(data)):
-        if data[i, 0] - data[keep[-1], 0] >= 0.5 * spacing:
-            keep.append(i)
-        elif i == 1:  # the start-up row, then the schedule's first: keep the schedule's
-            keep[0] = 1
-            start_up = 1
-    return names, data[keep], len(data) - len(keep) - start_up
+    keep, start_up = kept_after_repeats(data[:, 0], start_up=True)
+    return names, data[keep], len(data) - len(keep) - int(start_up)
 
 
 def standard_error(series, samples_per_block):
@@ -97,12 +91,7 @@ def main():
         fail(f"--blocks: every block length must be > 0, got {args.blocks}")
 
     run = pathlib.Path(args.run)
-    try:
-        summary = json.loads((run / "summary.json").read_text())
-    except OSError as e:
-        fail(f"cannot read {run / 'summary.json'}: {e.strerror}")
-    except json.JSONDecodeError as e:
-        fail(f"{run / 'summary.json'}: not JSON ({e})")
+    summary = read_summary(run, "block_length.py")
     tube = summary.get("tube") or {}
     settle = float(summary.get("settle_time") or 0.0)
     start = args.start if args.start is not None else tube.get("statistics_start")

@@ -26,7 +26,6 @@ only numpy (it reads the .vtp with plot_bed.py's reader).
 """
 
 import argparse
-import json
 import math
 import pathlib
 import re
@@ -36,6 +35,7 @@ import numpy as np
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 from plot_bed import read_vtp  # noqa: E402
+from run_folder import kept_after_repeats, read_summary  # noqa: E402
 
 
 def fail(message):
@@ -43,15 +43,13 @@ def fail(message):
     sys.exit(2)
 
 
-def window_snapshots(run):
-    """The .vtp files of RUN/particles.pvd from the statistics window's start on."""
+def window_snapshots(run, summary):
+    """The .vtp files of RUN/particles.pvd from the statistics window's start on (its summary.json
+    read as summary)."""
     try:
-        summary = json.loads((run / "summary.json").read_text())
         series = (run / "particles.pvd").read_text()
     except OSError as e:
         fail(f"cannot read {e.filename}: {e.strerror}")
-    except json.JSONDecodeError as e:
-        fail(f"{run / 'summary.json'}: not JSON ({e})")
     tube = summary.get("tube") or {}
     if "statistics_start" not in tube:
         fail(f"{run / 'summary.json'} has no tube.statistics_start (a run without a tube?)")
@@ -61,15 +59,9 @@ def window_snapshots(run):
                if float(t) >= start - 1e-9]
     if not entries:
         fail(f"{run / 'particles.pvd'}: no snapshot at or after {start:g} s")
-    # A snapshot less than half the usual interval after the one kept before it is a repeat
-    # (runs before session 12 wrote some twice, one gas step apart): dropped.
-    times = np.array([t for t, _ in entries])
-    spacing = float(np.median(np.diff(times))) if len(times) > 1 else 0.0
-    kept = [entries[0]]
-    for t, f in entries[1:]:
-        if t - kept[-1][0] >= 0.5 * spacing:
-            kept.append((t, f))
-    return [f for _, f in kept]
+    # A snapshot less than half the usual interval after the one kept before it is a repeat.
+    keep, _ = kept_after_repeats([t for t, _ in entries])
+    return [entries[i][1] for i in keep]
 
 
 def tube_segments(path, name):
@@ -122,13 +114,13 @@ def main():
 
     paths = [pathlib.Path(p) for p in args.paths]
     run = paths[0] if len(paths) == 1 and paths[0].is_dir() else None
-    files = window_snapshots(run) if run else paths
+    summary = read_summary(run, "near_tube.py") if run else {}
+    files = window_snapshots(run, summary) if run else paths
     walls = args.walls or (run / "walls.csv" if run and (run / "walls.csv").exists() else None)
     segments = tube_segments(walls, args.tube_wall) if walls else None
     bed_temperature = args.bed_temperature
     if bed_temperature is None and run:
-        tube = json.loads((run / "summary.json").read_text()).get("tube") or {}
-        bed_temperature = tube.get("bed_temperature")
+        bed_temperature = (summary.get("tube") or {}).get("bed_temperature")
     counts, temperatures, speeds = [], [], []
     touching, radii, conduction = [], [], []
     for f in files:
