@@ -12,7 +12,6 @@ tall shown up to 2.5 times the height of its particles); when it has probes.csv 
 tube_profile.csv, probes.png and tube_profile.png through plot_tube.py.
 """
 
-import json
 import pathlib
 import re
 import sys
@@ -22,6 +21,7 @@ import numpy as np
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import plot_bed  # noqa: E402
 import plot_tube  # noqa: E402
+from run_folder import read_summary  # noqa: E402
 
 
 def read_pvd(path):
@@ -84,7 +84,7 @@ def main():
     entries = read_pvd(run / "particles.pvd")
     if not entries:
         sys.exit(f"{run}/particles.pvd lists no snapshots")
-    summary = json.loads((run / "summary.json").read_text())
+    summary = read_summary(run, "plot_run.py")
     settled = summary.get("settle_time", 0.0)
 
     picks = {"bed_final.png": entries[-1]}
