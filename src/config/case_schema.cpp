@@ -458,8 +458,10 @@ std::vector<KeySpec> build_case_schema() {
        .type = K::string,
        .presence = P::defaulted,
        .description = "linear solver of the momentum, k, epsilon and energy equations "
-                      "(registry name: bicgstab_diagonal, bicgstab_ilu, direct_lu, ...)",
-       .default_value = std::string("bicgstab_diagonal"),
+                      "(registry name: bicgstab_dilu, bicgstab_diagonal, bicgstab_ilu, "
+                      "direct_lu, ...; docs/cfd.md). bicgstab_dilu is the fastest measured on "
+                      "the paper's mesh, whose thin cells at the tube slow Jacobi",
+       .default_value = std::string("bicgstab_dilu"),
        .bind = member(&CaseConfig::gas, &GasConfig::momentum_solver)},
       {.path = "gas.energy",
        .type = K::boolean,
