@@ -41,16 +41,13 @@ EnergySolver::EnergySolver(const mesh::Mesh& m, FluidProperties fluid, ThermalPr
   }
 }
 
-double EnergySolver::iterate(const FlowSolver& flow, const TurbulenceModel* turbulence,
-                             double time_step) {
+void EnergySolver::take_diffusivity(const FlowSolver& flow, const TurbulenceModel* turbulence) {
   const mesh::Mesh& m = *mesh_;
-  const int nc = m.n_cells();
   const double cp = thermal_.specific_heat;
-  const CellScalarField& alpha = flow.void_fraction();
   FaceScalarField& alpha_f = work_.alpha_f;
   FaceScalarField& mu_t_f = work_.mu_t_f;
   alpha_f.resize(static_cast<std::size_t>(m.n_faces()));
-  interpolate(m, alpha, alpha_f);
+  interpolate(m, flow.void_fraction(), alpha_f);
   // k_eff / c_f = k_f / c_f + mu_t / Pr_t on the faces; the wall function replaces the wall
   // faces' value (without alpha), then alpha multiplies all.
   mu_t_f.assign(static_cast<std::size_t>(m.n_faces()), 0.0);
@@ -65,7 +62,12 @@ double EnergySolver::iterate(const FlowSolver& flow, const TurbulenceModel* turb
   }
 #pragma omp parallel for schedule(static)
   for (int f = 0; f < m.n_faces(); ++f) gamma_[f] *= alpha_f[f];
+}
 
+double EnergySolver::transport(const FlowSolver& flow, double time_step) {
+  const int nc = mesh_->n_cells();
+  const double cp = thermal_.specific_heat;
+  const CellScalarField& alpha = flow.void_fraction();
   CellScalarField& source = work_.source;
   CellScalarField& rho_alpha = work_.rho_alpha;
   CellScalarField& rho_alpha_old = work_.rho_alpha_old;
@@ -87,6 +89,12 @@ double EnergySolver::iterate(const FlowSolver& flow, const TurbulenceModel* turb
   terms.time_step = time_step;
   terms.residual = time_step == 0.0;
   return t_.iterate(terms);
+}
+
+double EnergySolver::iterate(const FlowSolver& flow, const TurbulenceModel* turbulence,
+                             double time_step) {
+  take_diffusivity(flow, turbulence);
+  return transport(flow, time_step);
 }
 
 int EnergySolver::solve_steady(const FlowSolver& flow, const TurbulenceModel* turbulence,

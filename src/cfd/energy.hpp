@@ -54,6 +54,12 @@ class EnergySolver {
   // mu_t (turbulence may be null: laminar); time_step 0 is steady. Returns the residual before
   // the solve for a steady pass, NaN for a transient one (not computed: no one reads it).
   double iterate(const FlowSolver& flow, const TurbulenceModel* turbulence, double time_step = 0.0);
+  // iterate() in its two parts: the face diffusivity alpha (k_f/c_f + mu_t/Pr_t) from the flow's
+  // void fraction and the model's mu_t and wall function, then the assembly and solve with the
+  // flow's mass flux. Once the diffusivity is taken the pass reads nothing of the turbulence
+  // model, so that transport() may run beside the model's correct() (CoupledSolver::step).
+  void take_diffusivity(const FlowSolver& flow, const TurbulenceModel* turbulence);
+  double transport(const FlowSolver& flow, double time_step);
   // Steady passes until the residual is below tolerance; returns the count (RunError if not).
   int solve_steady(const FlowSolver& flow, const TurbulenceModel* turbulence, double tolerance,
                    int max_iterations);

@@ -258,17 +258,26 @@ void CoupledSolver::load_gas_sources() {
   if (energy_) energy_->heat_source() = sources_.heat;
 }
 
-void CoupledSolver::advance_gas() {
+void CoupledSolver::advance_flow() {
   flow_->begin_time_step();
   turbulence_->begin_time_step();
-  for (int i = 0; i < gas_.outer_iterations; ++i) {
-    flow_->iterate(dt_);
-    turbulence_->correct(*flow_, dt_);
-  }
   if (energy_) {
     energy_->begin_time_step();
-    energy_->iterate(*flow_, turbulence_.get(), dt_);
+    // Eq. 23's diffusivity from the turbulence of the step's start, as the momentum equation
+    // takes its mu_eff: the energy equation then needs nothing of this step's k-epsilon, and
+    // the two may be solved side by side (step()).
+    energy_->take_diffusivity(*flow_, turbulence_.get());
   }
+  for (int i = 0; i < gas_.outer_iterations; ++i) {
+    flow_->iterate(dt_);
+    if (i + 1 < gas_.outer_iterations) turbulence_->correct(*flow_, dt_);
+  }
+}
+
+void CoupledSolver::advance_turbulence() { turbulence_->correct(*flow_, dt_); }
+
+void CoupledSolver::advance_energy() {
+  if (energy_) energy_->transport(*flow_, dt_);
   smooth_gas_temperature();
 }
 
@@ -299,17 +308,19 @@ bool CoupledSolver::void_fraction_is_current() const {
 }
 
 namespace {
-// Sets a flag when it goes out of scope, by a return or an exception, and wakes a thread that
-// waits on it.
+// Sets a flag, and a stage to its last value (2), when it goes out of scope, by a return or an
+// exception, and wakes a thread that waits on the stage.
 struct SetOnExit {
-  explicit SetOnExit(std::atomic<bool>& f) : flag(f) {}
+  SetOnExit(std::atomic<bool>& f, std::atomic<int>& s) : flag(f), stage(s) {}
   SetOnExit(const SetOnExit&) = delete;
   SetOnExit& operator=(const SetOnExit&) = delete;
   ~SetOnExit() {
     flag.store(true, std::memory_order_release);
-    flag.notify_all();
+    stage.store(2, std::memory_order_release);
+    stage.notify_all();
   }
   std::atomic<bool>& flag;
+  std::atomic<int>& stage;
 };
 }  // namespace
 
@@ -336,7 +347,9 @@ void CoupledSolver::step() {
     finish_gas_sources();
     seconds_.gas_sources += part_clock.seconds();
     part_clock.restart();
-    advance_gas();
+    advance_flow();
+    advance_turbulence();
+    advance_energy();
     seconds_.gas += part_clock.seconds();
   } else {
     // Steps 3 and 4 side by side: the gas on one thread, the DEM on the others (a nested team
@@ -344,17 +357,24 @@ void CoupledSolver::step() {
     // and the gas its void fraction and the cell sources, which it smooths and loads before its
     // step (finish_gas_sources): the two share nothing. When the DEM's sub-steps are done
     // first, step 1 of the next gas step (the particles' new positions) follows on the DEM's
-    // threads, and the gas's thread takes blocks of it when its step is done; when the gas is
-    // done first, the DEM stops at the end of its sub-step and the rest of the sub-steps and
-    // step 1 run after, on all the threads. The DEM sums in a fixed order whatever the team, and
-    // step 1 joins its blocks in order whoever did them, so where the hand-over falls does not
-    // change a bit.
+    // threads, and then the gas's energy equation, if the gas has come to it and its thread is
+    // still on the k-epsilon (the two are independent: advance_flow); the gas's thread takes
+    // blocks of step 1 when its step is done. When the gas is done first, the DEM stops at the
+    // end of its sub-step and the rest of the sub-steps and step 1 run after, on all the
+    // threads. The DEM sums in a fixed order whatever the team, step 1 joins its blocks in order
+    // whoever did them, and the energy equation runs on one thread wherever it runs, so where
+    // the hand-overs fall does not change a bit.
     // An exception may not leave a parallel region: it is carried out and rethrown.
-    std::exception_ptr dem_failure, gas_failure;
-    std::atomic<bool> gas_done{false}, void_fraction_open{false};
+    std::exception_ptr dem_failure, gas_failure, energy_failure;
+    std::atomic<bool> gas_done{false}, void_fraction_open{false}, energy_taken{false};
+    // The gas's progress, for the DEM's thread to wait on: 0 before its energy equation may
+    // start, 1 after, 2 when the gas's part is over (however it ended).
+    std::atomic<int> gas_stage{0};
     int dem_steps_done = 0;
     bool void_fraction_done = false;
     double dem_seconds = 0, void_fraction_seconds = 0, sources_seconds = 0, gas_seconds = 0;
+    double energy_seconds = 0;
+    bool energy_beside = false;  // done on the DEM's thread, beside the k-epsilon
     const int levels = omp_get_max_active_levels();
     omp_set_max_active_levels(threads > 2 ? 2 : 1);
     // One part on a team of `team` threads, its exception kept.
@@ -365,6 +385,19 @@ void CoupledSolver::step() {
       } catch (...) {
         failure = std::current_exception();
       }
+    };
+    // The energy equation, on whichever thread claims it first.
+    const auto energy_if_untaken = [&] {
+      if (energy_taken.exchange(true, std::memory_order_acq_rel)) return false;
+      run(
+          1,
+          [&] {
+            const Stopwatch energy_clock;
+            advance_energy();
+            energy_seconds = energy_clock.seconds();
+          },
+          energy_failure);
+      return true;
     };
 #pragma omp parallel sections num_threads(2)
     {
@@ -388,11 +421,17 @@ void CoupledSolver::step() {
               void_fraction_seconds = part_clock.seconds();
               void_fraction_done = true;
             }
-            // Done before the gas (Cases 2-4: the gas is the longer part): sleep until it is
-            // done rather than spin at the end of the sections (libgomp spins some 300,000
-            // turns by default), which on a shared machine takes from the gas's core (Case 4's
-            // step -1.5%, docs/results.md, "Cost").
-            gas_done.wait(false, std::memory_order_acquire);
+            // Done before the gas (Cases 1-4: the gas is the longer part): take its energy
+            // equation when it comes to it, and sleep until the gas is done rather than spin at
+            // the end of the sections (libgomp spins some 300,000 turns by default), which on a
+            // shared machine takes from the gas's core (Case 4's step -1.5%, docs/results.md,
+            // "Cost").
+            gas_stage.wait(0, std::memory_order_acquire);
+            if (gas_stage.load(std::memory_order_acquire) == 1) energy_beside = energy_if_untaken();
+            for (int stage = gas_stage.load(std::memory_order_acquire); stage != 2;
+                 stage = gas_stage.load(std::memory_order_acquire)) {
+              gas_stage.wait(stage, std::memory_order_acquire);
+            }
           },
           dem_failure);
 #pragma omp section
@@ -401,13 +440,17 @@ void CoupledSolver::step() {
           [&] {
             {
               // The DEM stops waiting for the gas however the gas's part ends.
-              const SetOnExit done{gas_done};
+              const SetOnExit done{gas_done, gas_stage};
               Stopwatch gas_clock;
               finish_gas_sources();
               sources_seconds = gas_clock.seconds();
               gas_clock.restart();
-              advance_gas();
+              advance_flow();
+              gas_stage.store(1, std::memory_order_release);
+              gas_stage.notify_all();
+              advance_turbulence();
               gas_seconds = gas_clock.seconds();
+              energy_if_untaken();
             }
             // The DEM's sub-steps were done first and step 1 is under way: take blocks of it.
             if (void_fraction_open.load(std::memory_order_acquire)) void_fraction_.share_work();
@@ -417,6 +460,7 @@ void CoupledSolver::step() {
     omp_set_max_active_levels(levels);
     if (dem_failure) std::rethrow_exception(dem_failure);
     if (gas_failure) std::rethrow_exception(gas_failure);
+    if (energy_failure) std::rethrow_exception(energy_failure);
     Stopwatch part_clock;
     if (dem_steps_done < settings_.dem_steps) advance_particles(dem_steps_done, nullptr);
     dem_seconds += part_clock.seconds();
@@ -426,7 +470,8 @@ void CoupledSolver::step() {
     seconds_.dem += dem_seconds;
     seconds_.locate_and_void_fraction += void_fraction_seconds;
     seconds_.gas_sources += sources_seconds;
-    seconds_.gas += gas_seconds;
+    seconds_.gas += gas_seconds + energy_seconds;
+    if (energy_beside) seconds_.energy_beside_turbulence += energy_seconds;
   }
   seconds_.dem_and_gas += clock.seconds();
   seconds_.step += step_clock.seconds();

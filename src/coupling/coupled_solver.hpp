@@ -107,6 +107,9 @@ struct PhaseSeconds {
   double gas = 0;
   double dem_and_gas = 0;
   double step = 0;
+  // Of `gas`: the energy equation's own time when the DEM's thread took it, beside the gas's
+  // k-epsilon.
+  double energy_beside_turbulence = 0;
 };
 
 // The gas fields a checkpoint holds: with them a resumed run is bit-identical.
@@ -174,7 +177,13 @@ class CoupledSolver {
   // parts of one (DemSolver::step). Returns the sub-steps done (dem_steps when complete); an
   // unfinished one is finished by the next call.
   int advance_particles(int done, const std::atomic<bool>* stop);
-  void advance_gas();  // step 4
+  // Step 4 in three parts: the flow (all but the last k-epsilon correction, and the energy
+  // equation's diffusivity, from the turbulence of the step's start), then the last k-epsilon
+  // correction and the energy equation with the smoothed gas temperature, independent of each
+  // other.
+  void advance_flow();
+  void advance_turbulence();
+  void advance_energy();
   // The exchange's sources into the gas solvers (finish_gas_sources).
   void load_gas_sources();
   // Step 1, and the positions it is of (void_fraction_is_current()).
