@@ -139,8 +139,9 @@ void CoupledSolver::exchange_with_particles() {
 
 // With smoothing the particles see the gas temperature smoothed with the same kernel, the one
 // their heat is spread with (smooth_sources): then the heat balances exactly and no cell is
-// driven past its particles' temperatures. Done whenever the gas temperature changes (the end
-// of a gas step, on the gas's thread), so that the exchange between the steps need not.
+// driven past its particles' temperatures. Done whenever the gas temperature changes (after
+// the energy equation, on the thread that solved it), so that the exchange between the steps
+// need not.
 void CoupledSolver::smooth_gas_temperature() {
   const CellSmoothing* smoothing = void_fraction_.smoothing();
   if (!smoothing || !energy_) return;

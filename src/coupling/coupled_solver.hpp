@@ -19,7 +19,10 @@
 // step() locates them again first if they were moved from outside. When the gas is done first
 // the DEM's last sub-steps and step 1 run on all the threads. The gas's side of step 2 (its
 // sources smoothed and loaded) runs on the gas's thread at the start of step 4: the DEM needs
-// only the particles' loads.
+// only the particles' loads. The energy equation takes its diffusivity from the turbulence of
+// the step's start (as the momentum equation its mu_eff) and so is independent of the last
+// k-epsilon correction: when the DEM's thread is free first it solves the energy equation
+// beside the gas's k-epsilon.
 // The reaction of step 2 enters the gas semi-implicitly (explicit part plus beta u^(n+1)), so
 // stiff drag in a dense bed stays stable at the paper's step.
 // The gas velocity the particles see is the cell's superficial velocity reconstructed from the
