@@ -66,6 +66,82 @@ constexpr std::size_t kBandRows = 2;
 // neighbours, so that each pair is listed once.
 constexpr int kStencil[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};
 
+// gcc compiles the batch law below once per vector width and picks one when the program
+// loads: 2, 4 or 8 contacts at a time. They give the same bits (IEEE arithmetic lane by lane,
+// no fused multiply-add: -ffp-contract=off for this file). clang cannot clone templates yet.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define EMBER_VECTOR_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define EMBER_VECTOR_CLONES
+#endif
+
+// The touching pairs of a stretch of the pair loop, column by column, so that the contact law
+// runs over them as vector code (a contact's law depends on no other contact's). The history
+// columns go in and come back updated; the loads come out. Kept on the stack of each thread.
+struct ContactBatch {
+  static constexpr std::uint32_t kCapacity = 128;  // a few KB a column pair: in the L1 cache
+  std::uint32_t size = 0;
+  std::array<std::uint32_t, kCapacity> i, j, entry;  // the bodies and the list entry
+  // Geometry and kinematics: d = x_j - x_i, |d|^2, the radii, velocities, spins, T_j - T_i.
+  std::array<double, kCapacity> dx, dy, d2, ra, rb, vax, vay, wa, vbx, vby, wb, dtemp;
+  std::array<double, kCapacity> tx, ty, roll;  // delta_t and alpha (Eqs. 6, 7)
+  // The pair's constants, where the bed has more than one kind of pair.
+  std::array<double, kCapacity> effective_mass, rolling_inertia, eta_n, eta_t, eta_r;
+  // On the first body (the second takes minus the force and heat): F_n + F_t, the torques
+  // (Eq. 12 with the rolling torque of Eq. 7) and the conducted heat (Eqs. 14-15).
+  std::array<double, kCapacity> fx, fy, torque_a, torque_b, heat;
+};
+
+// The contact law over a batch: for each pair the arithmetic of the one-contact loop, in the
+// same order (the same bits). `pair` and `eta_pair` serve every contact of a bed of one kind.
+template <bool OneKind, typename Law>
+EMBER_VECTOR_CLONES void contact_batch(const Law& law, ContactBatch& b, const ContactInput& pair,
+                                       const ContactDamping& eta_pair, double dt, double two_k) {
+  const std::uint32_t n = b.size;
+#pragma GCC ivdep
+  for (std::uint32_t c = 0; c < n; ++c) {
+    const double d2 = b.d2[c];
+    const double dist = std::sqrt(d2);
+    const double inv_dist = 1.0 / dist;
+    const Vec2 nrm = inv_dist * Vec2{{b.dx[c], b.dy[c]}};
+    const double ra = b.ra[c];
+    const double rb = b.rb[c];
+    // Eq. 12: L is the distance from each centre to the plane of the contact circle.
+    const double li = 0.5 * (d2 + ra * ra - rb * rb) * inv_dist;
+    const double lj = dist - li;
+    ContactInput in;
+    in.normal = nrm;
+    in.overlap = (ra + rb) - dist;
+    in.relative_velocity = (Vec2{{b.vax[c], b.vay[c]}} + cross(b.wa[c], li * nrm)) -
+                           (Vec2{{b.vbx[c], b.vby[c]}} + cross(b.wb[c], -lj * nrm));
+    in.relative_omega = b.wa[c] - b.wb[c];
+    ContactDamping eta = eta_pair;
+    in.effective_mass = pair.effective_mass;
+    in.rolling_inertia = pair.rolling_inertia;
+    if constexpr (!OneKind) {
+      in.effective_mass = b.effective_mass[c];
+      in.rolling_inertia = b.rolling_inertia[c];
+      eta = {b.eta_n[c], b.eta_t[c], b.eta_r[c]};
+    }
+    in.time_step = dt;
+    ContactHistory h{{{b.tx[c], b.ty[c]}}, b.roll[c]};
+    const ContactOutput out = law(in, eta, h);
+    b.tx[c] = h.tangential_displacement[0];
+    b.ty[c] = h.tangential_displacement[1];
+    b.roll[c] = h.rolling_angle;
+    const Vec2 fc = out.normal_force + out.tangential_force;
+    // Eq. 12 for each body (arm L times n x F_t), plus the rolling torque of Eq. 7.
+    const double nxft = cross(nrm, out.tangential_force);
+    b.fx[c] = fc[0];
+    b.fy[c] = fc[1];
+    b.torque_a[c] = li * nxft + out.rolling_torque;
+    b.torque_b[c] = lj * nxft - out.rolling_torque;
+    // Eqs. 14-15: H = 2 a k with a the radius of the circle where the spheres intersect.
+    const double a2 = std::max(ra * ra - li * li, 0.0);
+    b.heat[c] = two_k * std::sqrt(a2) * b.dtemp[c];
+  }
+}
+
 // A thread's list under construction. The visitor reserves room for a run of candidates, then
 // writes each one and keeps it only if it passes: no branch on the test, which goes either way
 // at random for a particle's neighbours (a mispredicted branch per candidate was a third of the
@@ -717,15 +793,47 @@ bool DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step,
       // three divisions a contact saved, the result the same to the bit.
       std::array<double, 4> cached_pair{-1.0, -1.0, -1.0, -1.0};
       ContactInput cached = one_kind_pair;
+      ContactBatch batch;
       ContactDamping eta = one_kind_eta;
+      // 2. and 3. for the pairs gathered so far.
+      const auto run_batch = [&] {
+        pp_contacts += batch.size;
+        // 2. The law for all of them at once (no dependence between contacts: vector code).
+        if (one_kind) {
+          contact_batch<true>(law, batch, one_kind_pair, one_kind_eta, dt, two_k_pp);
+        } else {
+          contact_batch<false>(law, batch, one_kind_pair, one_kind_eta, dt, two_k_pp);
+        }
+        // 3. Their loads on both bodies and their histories, in the loop's order: every
+        // particle's sums come in the order they did contact by contact.
+        for (std::uint32_t c = 0; c < batch.size; ++c) {
+          const std::uint32_t k = batch.entry[c];
+          nbr_tx_[k] = batch.tx[c];
+          nbr_ty_[k] = batch.ty[c];
+          nbr_roll_[k] = batch.roll[c];
+          Load& own = load[batch.i[c]];
+          own.fx += batch.fx[c];
+          own.fy += batch.fy[c];
+          own.torque += batch.torque_a[c];
+          own.heat += batch.heat[c];
+          Load& other = load[batch.j[c]];
+          other.fx -= batch.fx[c];
+          other.fy -= batch.fy[c];
+          other.torque += batch.torque_b[c];
+          other.heat -= batch.heat[c];
+        }
+        batch.size = 0;
+      };
+      // 1. The touching pairs, in the loop's order (particle, then list entry), with what the
+      // law needs of them, gathered into the batch; the others forget their history.
       for (std::uint32_t i = band_start_[band]; i < band_start_[band + 1]; ++i) {
         const PackedParticle& a = pk[i];
-        Load acc = load[i];
         for (std::uint32_t k = nbr_offsets_[i]; k < nbr_offsets_[i + 1]; ++k) {
           const std::uint32_t j = nbr_partner_[k];
           const PackedParticle& b = pk[j];
-          const Vec2 d{{b.x - a.x, b.y - a.y}};
-          const double d2 = dot(d, d);
+          const double dx = b.x - a.x;
+          const double dy = b.y - a.y;
+          const double d2 = dot(Vec2{{dx, dy}}, Vec2{{dx, dy}});
           const double rsum = a.radius + b.radius;
           if (d2 >= rsum * rsum) {
             // Not touching: forget the history (written only when there is one to forget).
@@ -734,19 +842,26 @@ bool DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step,
             }
             continue;
           }
-          ++pp_contacts;
-          const double dist = std::sqrt(d2);
-          const double inv_dist = 1.0 / dist;
-          const Vec2 nrm = inv_dist * d;
-          // Eq. 12: L is the distance from each centre to the plane of the contact circle.
-          const double li = 0.5 * (d2 + a.radius * a.radius - b.radius * b.radius) * inv_dist;
-          const double lj = dist - li;
-          ContactInput in;
-          in.normal = nrm;
-          in.overlap = rsum - dist;
-          in.relative_velocity = (Vec2{{a.vx, a.vy}} + cross(a.omega, li * nrm)) -
-                                 (Vec2{{b.vx, b.vy}} + cross(b.omega, -lj * nrm));
-          in.relative_omega = a.omega - b.omega;
+          if (batch.size == ContactBatch::kCapacity) run_batch();
+          const std::uint32_t c = batch.size++;
+          batch.i[c] = i;
+          batch.j[c] = j;
+          batch.entry[c] = k;
+          batch.dx[c] = dx;
+          batch.dy[c] = dy;
+          batch.d2[c] = d2;
+          batch.ra[c] = a.radius;
+          batch.rb[c] = b.radius;
+          batch.vax[c] = a.vx;
+          batch.vay[c] = a.vy;
+          batch.wa[c] = a.omega;
+          batch.vbx[c] = b.vx;
+          batch.vby[c] = b.vy;
+          batch.wb[c] = b.omega;
+          batch.dtemp[c] = b.temperature - a.temperature;
+          batch.tx[c] = nbr_tx_[k];
+          batch.ty[c] = nbr_ty_[k];
+          batch.roll[c] = nbr_roll_[k];
           if (!one_kind) {
             // The bodies' inertias about the contact point, needed only for rolling resistance.
             const double ii =
@@ -759,33 +874,15 @@ bool DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step,
               eta = law.damping(cached);
               cached_pair = pair;
             }
+            batch.effective_mass[c] = cached.effective_mass;
+            batch.rolling_inertia[c] = cached.rolling_inertia;
+            batch.eta_n[c] = eta.normal;
+            batch.eta_t[c] = eta.tangential;
+            batch.eta_r[c] = eta.rolling;
           }
-          in.effective_mass = cached.effective_mass;
-          in.rolling_inertia = cached.rolling_inertia;
-          in.time_step = dt;
-          ContactHistory h{{{nbr_tx_[k], nbr_ty_[k]}}, nbr_roll_[k]};
-          const ContactOutput out = law(in, eta, h);
-          nbr_tx_[k] = h.tangential_displacement[0];
-          nbr_ty_[k] = h.tangential_displacement[1];
-          nbr_roll_[k] = h.rolling_angle;
-          const Vec2 fc = out.normal_force + out.tangential_force;
-          // Eq. 12 for each body (arm L times n x F_t), plus the rolling torque of Eq. 7.
-          const double nxft = cross(nrm, out.tangential_force);
-          // Eqs. 14-15: H = 2 a k with a the radius of the circle where the spheres intersect.
-          const double a2 = std::max(a.radius * a.radius - li * li, 0.0);
-          const double q = two_k_pp * std::sqrt(a2) * (b.temperature - a.temperature);
-          acc.fx += fc[0];
-          acc.fy += fc[1];
-          acc.torque += li * nxft + out.rolling_torque;
-          acc.heat += q;
-          Load& other = load[j];
-          other.fx -= fc[0];
-          other.fy -= fc[1];
-          other.torque += lj * nxft - out.rolling_torque;
-          other.heat -= q;
         }
-        load[i] = acc;
       }
+      run_batch();
     }
     pair_contacts_ += pp_contacts;
     next_band_ = std::min(next.load(), half);

@@ -99,6 +99,43 @@ TEST(ContactLaw, HeadOnParticleImpactRestitutionAndDuration) {
   }
 }
 
+// Head-on impact of spheres of two sizes (radii r and r/2, one density: masses 8:1), the pair
+// loop's path for beds of more than one kind of pair. Expected, as for equal spheres but with
+// m* = m1 m2 / (m1 + m2): relative rebound speed e, duration pi / sqrt(k/m* - (eta/2m*)^2); the
+// momentum m1 v1 + m2 v2 kept to round-off (Newton's third law).
+TEST(ContactLaw, HeadOnImpactOfUnequalSpheres) {
+  const double e = 0.5;
+  const double v0 = 0.5;
+  const double r1 = kRadius, r2 = 0.5 * kRadius;
+  const double m1 = sphere_mass(r1, test::kDensity), m2 = sphere_mass(r2, test::kDensity);
+  const double meff = m1 * m2 / (m1 + m2);
+  const double eta = LinearSpringDashpot::damping(LinearSpringDashpot::damping_ratio(e), meff, 1e4);
+  const double tc = LinearSpringDashpot::contact_duration(1e4, eta, meff);
+  const double dt = LinearSpringDashpot::contact_duration(1e4, 0, meff) / 1000;
+  ParticleStore2 p;
+  p.add(0, {{-r1 - 1e-5, 0}}, r1, m1, sphere_inertia(m1, r1), m1 * 800, 273);
+  p.add(1, {{r2 + 1e-5, 0}}, r2, m2, sphere_inertia(m2, r2), m2 * 800, 273);
+  p.v[0][0] = v0 / 2;
+  p.v[0][1] = -v0 / 2;
+  const double momentum = m1 * v0 / 2 - m2 * v0 / 2;
+  DemSolver s(settings(dt), LinearSpringDashpot(contact(e)), WallSet{}, std::move(p));
+  double first = -1, last = -1;
+  while (s.time() < 1e-3) {
+    s.step();
+    if (s.statistics().particle_contacts > 0) {
+      if (first < 0) first = s.time();
+      last = s.time();
+    } else if (first >= 0) {
+      break;
+    }
+  }
+  const auto& q = s.particles();
+  const std::size_t big = q.id[0] == 0 ? 0 : 1, small = 1 - big;
+  EXPECT_NEAR((q.v[0][small] - q.v[0][big]) / v0, e, 0.005 * e);
+  EXPECT_NEAR(last - first + s.settings().time_step, tc, 0.01 * tc);
+  EXPECT_NEAR(q.mass[big] * q.v[0][big] + q.mass[small] * q.v[0][small], momentum, 1e-12 * m1 * v0);
+}
+
 // A sphere set sliding without spin on a flat wall: Coulomb friction mu m g decelerates it and
 // spins it up until it rolls; then v = 5/7 v0, reached after 2 v0 / (7 mu g)
 // (classical result for a solid sphere, e.g. Goldstein; I = 2/5 m r^2).
