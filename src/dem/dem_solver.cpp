@@ -142,6 +142,134 @@ EMBER_VECTOR_CLONES void contact_batch(const Law& law, ContactBatch& b, const Co
   }
 }
 
+// The particle arrays the drift reads and writes.
+struct Drift {
+  const double *mass, *inertia, *force_x, *force_y, *torque, *x_ref, *y_ref, *radius, *temperature;
+  const std::uint8_t* held;  // null: none held
+  double *x, *y, *vx, *vy, *omega;
+};
+
+// The first half kick of velocity Verlet and the drift for particles [0, n) (held ones stay),
+// the pair loop's copy of each particle (`packed`, made while its motion is in registers: a
+// helper reading the arrays back cost 1-1.5% of the DEM) and its zeroed load record. Returns
+// the largest squared displacement since the last rebuild and whether the particles are all
+// of the first one's kind (mass, inertia, radius). Vector code, as end_of_step.
+template <bool Held, typename Packed, typename LoadRecord>
+void half_kick_and_drift(std::ptrdiff_t n, const Drift& a, double dt, Packed* packed,
+                         LoadRecord* load, double& max_d2, bool& one_kind) {
+  const double* mass = a.mass;
+  const double* inertia = a.inertia;
+  const double* force_x = a.force_x;
+  const double* force_y = a.force_y;
+  const double* torque = a.torque;
+  const double* x_ref = a.x_ref;
+  const double* y_ref = a.y_ref;
+  const double* radius = a.radius;
+  const double* temperature = a.temperature;
+  const std::uint8_t* held = a.held;
+  double* x = a.x;
+  double* y = a.y;
+  double* vx = a.vx;
+  double* vy = a.vy;
+  double* omega = a.omega;
+  const double m0 = n > 0 ? mass[0] : 0, inertia0 = n > 0 ? inertia[0] : 0;
+  const double r0 = n > 0 ? radius[0] : 0;
+  double largest = 0;
+  int other_kinds = 0;
+  // clang-format off
+#pragma omp parallel for simd schedule(static) if (n >= kThreadedMin) \
+    reduction(max : largest) reduction(| : other_kinds)
+  // clang-format on
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const double h = 0.5 * dt / mass[i];
+    double vx_new = vx[i] + h * force_x[i];
+    double vy_new = vy[i] + h * force_y[i];
+    double omega_new = omega[i] + 0.5 * dt * torque[i] / inertia[i];
+    double x_new = x[i] + dt * vx_new;
+    double y_new = y[i] + dt * vy_new;
+    const double dx = x_new - x_ref[i];
+    const double dy = y_new - y_ref[i];
+    double d2 = dx * dx + dy * dy;
+    if constexpr (Held) {
+      const bool moves = held[i] == 0;
+      vx_new = moves ? vx_new : vx[i];
+      vy_new = moves ? vy_new : vy[i];
+      omega_new = moves ? omega_new : omega[i];
+      x_new = moves ? x_new : x[i];
+      y_new = moves ? y_new : y[i];
+      d2 = moves ? d2 : 0.0;
+    }
+    largest = std::max(largest, d2);
+    x[i] = x_new;
+    y[i] = y_new;
+    vx[i] = vx_new;
+    vy[i] = vy_new;
+    omega[i] = omega_new;
+    packed[i] = {x_new, y_new, vx_new, vy_new, omega_new, radius[i], mass[i], temperature[i]};
+    load[i] = {};
+    other_kinds |= static_cast<int>(mass[i] != m0 || inertia[i] != inertia0 || radius[i] != r0);
+  }
+  max_d2 = largest;
+  one_kind = other_kinds == 0;
+}
+
+// The particle arrays the end of a step reads and writes.
+struct EndOfStep {
+  const double *mass, *inertia, *heat_capacity, *external_x, *external_y, *external_heat;
+  const std::uint8_t* held;  // null: none held
+  double *force_x, *force_y, *torque, *heat_rate, *temperature, *vx, *vy, *omega;
+};
+
+// Gravity and the loads from the gas added to the contacts' (Eq. 1), then, with Kick, the
+// second half kick of velocity Verlet and explicit Euler for Eq. 13 (held particles too), for
+// particles [0, n). Vector code: the arrays are distinct, a held particle is a select.
+template <bool Kick, bool Held, typename LoadRecord>
+void end_of_step(std::ptrdiff_t n, const LoadRecord* load, const EndOfStep& a, double dt,
+                 const Vec2& g) {
+  const double* mass = a.mass;
+  const double* inertia = a.inertia;
+  const double* heat_capacity = a.heat_capacity;
+  const double* external_x = a.external_x;
+  const double* external_y = a.external_y;
+  const double* external_heat = a.external_heat;
+  const std::uint8_t* held = a.held;
+  double* force_x = a.force_x;
+  double* force_y = a.force_y;
+  double* torque_out = a.torque;
+  double* heat_out = a.heat_rate;
+  double* temperature = a.temperature;
+  double* vx = a.vx;
+  double* vy = a.vy;
+  double* omega = a.omega;
+  const double gx = g[0], gy = g[1];
+#pragma omp parallel for simd schedule(static) if (n >= kThreadedMin)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const double torque = load[i].torque, heat = load[i].heat;
+    const double fx = load[i].fx + mass[i] * gx + external_x[i];
+    const double fy = load[i].fy + mass[i] * gy + external_y[i];
+    force_x[i] = fx;
+    force_y[i] = fy;
+    torque_out[i] = torque;
+    heat_out[i] = heat;
+    if constexpr (Kick) {
+      temperature[i] += dt * (heat + external_heat[i]) / heat_capacity[i];
+      const double h = 0.5 * dt / mass[i];
+      double vx_new = vx[i] + h * fx;
+      double vy_new = vy[i] + h * fy;
+      double omega_new = omega[i] + 0.5 * dt * torque / inertia[i];
+      if constexpr (Held) {
+        const bool moves = held[i] == 0;
+        vx_new = moves ? vx_new : vx[i];
+        vy_new = moves ? vy_new : vy[i];
+        omega_new = moves ? omega_new : omega[i];
+      }
+      vx[i] = vx_new;
+      vy[i] = vy_new;
+      omega[i] = omega_new;
+    }
+  }
+}
+
 // A thread's list under construction. The visitor reserves room for a run of candidates, then
 // writes each one and keeps it only if it passes: no branch on the test, which goes either way
 // at random for a particle's neighbours (a mispredicted branch per candidate was a third of the
@@ -378,41 +506,33 @@ void DemSolver::drift() {
   const double* tq = p_.torque.data();
   const double* m = p_.mass.data();
   const double* inertia = p_.inertia.data();
-  const double* xr = x_ref_[0].data();
-  const double* yr = x_ref_[1].data();
-
-  const double* r = p_.radius.data();
-  const double* t = p_.temperature.data();
   packed_.resize(p_.size());
   load_.resize(p_.size());
-  PackedParticle* pk = packed_.data();
-  Load* load = load_.data();
-  const double m0 = n > 0 ? m[0] : 0, inertia0 = n > 0 ? inertia[0] : 0, r0 = n > 0 ? r[0] : 0;
 
   // Half kick and drift; the largest displacement since the last rebuild decides the next one.
   // The pair loop's copy of each particle is made here, where its motion is in registers
   // (compute_loads would read the arrays again), unless a rebuild re-sorts them after.
+  const Drift arrays{m,
+                     inertia,
+                     fx,
+                     fy,
+                     tq,
+                     x_ref_[0].data(),
+                     x_ref_[1].data(),
+                     p_.radius.data(),
+                     p_.temperature.data(),
+                     any_frozen ? frozen.data() : nullptr,
+                     x,
+                     y,
+                     vx,
+                     vy,
+                     w};
   double max_d2 = 0;
   bool one_kind = true;
-#pragma omp parallel for schedule(static) if (n >= kThreadedMin) reduction(max : max_d2) \
-    reduction(&& : one_kind)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (!(any_frozen && frozen[i])) {
-      const double h = 0.5 * dt / m[i];
-      vx[i] += h * fx[i];
-      vy[i] += h * fy[i];
-      w[i] += 0.5 * dt * tq[i] / inertia[i];
-      x[i] += dt * vx[i];
-      y[i] += dt * vy[i];
-      const double dx = x[i] - xr[i];
-      const double dy = y[i] - yr[i];
-      max_d2 = std::max(max_d2, dx * dx + dy * dy);
-    }
-    // The same copy as compute_loads makes, from the values in registers (a shared helper
-    // reading the arrays back cost 1-1.5% of the DEM).
-    pk[i] = {x[i], y[i], vx[i], vy[i], w[i], r[i], m[i], t[i]};
-    load[i] = {};
-    one_kind = one_kind && m[i] == m0 && inertia[i] == inertia0 && r[i] == r0;
+  if (any_frozen) {
+    half_kick_and_drift<true>(n, arrays, dt, packed_.data(), load_.data(), max_d2, one_kind);
+  } else {
+    half_kick_and_drift<false>(n, arrays, dt, packed_.data(), load_.data(), max_d2, one_kind);
   }
   packed_current_ = true;
   one_pair_kind_ = one_kind;
@@ -710,6 +830,11 @@ void DemSolver::build_wall_candidates() {
   for (auto* a : {&wall_tx_, &wall_ty_, &wall_roll_, &wall_heat_}) {
     a->assign(wall_feature_.size(), 0.0);
   }
+  wall_particles_.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (wall_offsets_[i + 1] > wall_offsets_[i])
+      wall_particles_.push_back(static_cast<std::uint32_t>(i));
+  }
 }
 
 bool DemSolver::compute_loads(bool finish_step, const std::atomic<bool>* stop, bool progressed) {
@@ -893,8 +1018,12 @@ bool DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step,
   }
   // Walls, gravity and the external loads, per particle; then the end of the step.
   if (progressed && stop_requested(stop)) return false;
+  // The walls first, for the particles with a wall feature in reach (most have none): their
+  // loads added to the pair loop's, in the order the one loop over particles added them.
+  const auto nw = static_cast<std::ptrdiff_t>(wall_particles_.size());
 #pragma omp parallel for schedule(static) if (n >= kThreadedMin) reduction(+ : pw_contacts)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
+  for (std::ptrdiff_t w = 0; w < nw; ++w) {
+    const std::uint32_t i = wall_particles_[w];
     const PackedParticle& a = pk[i];
     Vec2 f{{load[i].fx, load[i].fy}};
     double torque = load[i].torque;
@@ -903,9 +1032,7 @@ bool DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step,
     const double ri = a.radius;
     const std::uint32_t w0 = wall_offsets_[i];
     const std::uint32_t w1 = wall_offsets_[i + 1];
-    // Most particles have no wall in reach: skip the table below, whose zeroing alone cost a
-    // third of this loop.
-    if (w1 > w0) {
+    {
       // Which wall features the particle touches now, with the contact vector.
       std::array<Vec2, kMaxWallCandidates> contact_vector;
       std::uint32_t touching_mask = 0;
@@ -990,24 +1117,31 @@ bool DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step,
       }
     }
 
-    // Eq. 1: gravity and the loads from the gas (drag, buoyancy) held over the sub-steps.
-    const double fx = f[0] + a.mass * g[0] + p_.external_force[0][i];
-    const double fy = f[1] + a.mass * g[1] + p_.external_force[1][i];
-    p_.force[0][i] = fx;
-    p_.force[1][i] = fy;
-    p_.torque[i] = torque;
-    p_.heat_rate[i] = heat;
+    load[i] = {f[0], f[1], torque, heat};
+  }
 
-    if (finish_step) {
-      // Second half kick of velocity Verlet; explicit Euler for Eq. 13 (held particles too).
-      p_.temperature[i] += dt * (heat + p_.external_heat_rate[i]) / p_.heat_capacity[i];
-      if (!(any_frozen && frozen[i])) {
-        const double h = 0.5 * dt / a.mass;
-        p_.v[0][i] += h * fx;
-        p_.v[1][i] += h * fy;
-        p_.omega[i] += 0.5 * dt * torque / p_.inertia[i];
-      }
-    }
+  // Then gravity, the external loads and the end of the step, particle by particle.
+  const EndOfStep arrays{p_.mass.data(),
+                         p_.inertia.data(),
+                         p_.heat_capacity.data(),
+                         p_.external_force[0].data(),
+                         p_.external_force[1].data(),
+                         p_.external_heat_rate.data(),
+                         any_frozen ? frozen.data() : nullptr,
+                         p_.force[0].data(),
+                         p_.force[1].data(),
+                         p_.torque.data(),
+                         p_.heat_rate.data(),
+                         p_.temperature.data(),
+                         p_.v[0].data(),
+                         p_.v[1].data(),
+                         p_.omega.data()};
+  if (!finish_step) {
+    end_of_step<false, false>(n, load, arrays, dt, g);
+  } else if (any_frozen) {
+    end_of_step<true, true>(n, load, arrays, dt, g);
+  } else {
+    end_of_step<true, false>(n, load, arrays, dt, g);
   }
 
   // Heat from each wall, summed in particle order (deterministic).

@@ -157,6 +157,7 @@ class DemSolver {
   // Wall candidates per particle (CSR), with history and heat per entry.
   std::vector<std::uint32_t> wall_offsets_, wall_feature_;
   std::vector<double> wall_tx_, wall_ty_, wall_roll_, wall_heat_;
+  std::vector<std::uint32_t> wall_particles_;  // those with a wall candidate, in order
 
   // Positions and wall shifts at the last rebuild, for the skin criterion.
   std::vector<double> x_ref_[2];
