@@ -157,6 +157,8 @@ struct Drift {
 template <bool Held, typename Packed, typename LoadRecord>
 void half_kick_and_drift(std::ptrdiff_t n, const Drift& a, double dt, Packed* packed,
                          LoadRecord* load, double& max_d2, bool& one_kind) {
+  // The arrays as local pointers: read through `a` inside the loop they are loaded again after
+  // every store (gcc cannot tell that a store leaves them alone), and the loop stays scalar.
   const double* mass = a.mass;
   const double* inertia = a.inertia;
   const double* force_x = a.force_x;
@@ -226,6 +228,7 @@ struct EndOfStep {
 template <bool Kick, bool Held, typename LoadRecord>
 void end_of_step(std::ptrdiff_t n, const LoadRecord* load, const EndOfStep& a, double dt,
                  const Vec2& g) {
+  // The arrays as local pointers, as in half_kick_and_drift (or the loop stays scalar).
   const double* mass = a.mass;
   const double* inertia = a.inertia;
   const double* heat_capacity = a.heat_capacity;

@@ -64,60 +64,24 @@ TEST(ContactLaw, SegmentedWallHitOnVertexActsAsOnePlane) {
   EXPECT_NEAR(near_vertex.restitution, single.restitution, 1e-9);
 }
 
-// Head-on impact of two equal particles, m* = m/2. Same expectations as the wall case.
-TEST(ContactLaw, HeadOnParticleImpactRestitutionAndDuration) {
-  for (double e : {0.1, 0.5, 0.9}) {
-    const double v0 = 0.5;
-    const double m = sphere_mass(kRadius, test::kDensity);
-    const double meff = 0.5 * m;
-    const double eta =
-        LinearSpringDashpot::damping(LinearSpringDashpot::damping_ratio(e), meff, 1e4);
-    const double tc = LinearSpringDashpot::contact_duration(1e4, eta, meff);
-    const double dt = LinearSpringDashpot::contact_duration(1e4, 0, meff) / 1000;
-    ParticleStore2 p;
-    p.add(0, {{-kRadius - 1e-5, 0}}, kRadius, m, sphere_inertia(m, kRadius), m * 800, 273);
-    p.add(1, {{kRadius + 1e-5, 0}}, kRadius, m, sphere_inertia(m, kRadius), m * 800, 273);
-    p.v[0][0] = v0 / 2;
-    p.v[0][1] = -v0 / 2;
-    DemSolver s(settings(dt), LinearSpringDashpot(contact(e)), WallSet{}, std::move(p));
-    double first = -1, last = -1;
-    while (s.time() < 1e-3) {
-      s.step();
-      if (s.statistics().particle_contacts > 0) {
-        if (first < 0) first = s.time();
-        last = s.time();
-      } else if (first >= 0) {
-        break;
-      }
-    }
-    const auto& q = s.particles();
-    const double id0 = q.id[0] == 0 ? 0 : 1;
-    const double rel =
-        q.v[0][static_cast<std::size_t>(1 - id0)] - q.v[0][static_cast<std::size_t>(id0)];
-    EXPECT_NEAR(rel / v0, e, 0.005 * e) << "e = " << e;
-    EXPECT_NEAR(last - first + s.settings().time_step, tc, 0.01 * tc) << "e = " << e;
-  }
-}
+// Head-on impact of two spheres of one density, radii r1 (from the left) and r2, closing at
+// 0.5 m/s: the rebound / impact speed, the contact time, the damped half period expected for
+// m* = m1 m2 / (m1 + m2), and the momentum m1 v1 + m2 v2 after the impact less before.
+struct ParticleImpact {
+  double restitution, duration, expected_duration, momentum_change, momentum_scale;
+};
 
-// Head-on impact of spheres of two sizes (radii r and r/2, one density: masses 8:1), the pair
-// loop's path for beds of more than one kind of pair. Expected, as for equal spheres but with
-// m* = m1 m2 / (m1 + m2): relative rebound speed e, duration pi / sqrt(k/m* - (eta/2m*)^2); the
-// momentum m1 v1 + m2 v2 kept to round-off (Newton's third law).
-TEST(ContactLaw, HeadOnImpactOfUnequalSpheres) {
-  const double e = 0.5;
+ParticleImpact particle_impact(double e, double r1, double r2) {
   const double v0 = 0.5;
-  const double r1 = kRadius, r2 = 0.5 * kRadius;
   const double m1 = sphere_mass(r1, test::kDensity), m2 = sphere_mass(r2, test::kDensity);
   const double meff = m1 * m2 / (m1 + m2);
   const double eta = LinearSpringDashpot::damping(LinearSpringDashpot::damping_ratio(e), meff, 1e4);
-  const double tc = LinearSpringDashpot::contact_duration(1e4, eta, meff);
   const double dt = LinearSpringDashpot::contact_duration(1e4, 0, meff) / 1000;
   ParticleStore2 p;
   p.add(0, {{-r1 - 1e-5, 0}}, r1, m1, sphere_inertia(m1, r1), m1 * 800, 273);
   p.add(1, {{r2 + 1e-5, 0}}, r2, m2, sphere_inertia(m2, r2), m2 * 800, 273);
   p.v[0][0] = v0 / 2;
   p.v[0][1] = -v0 / 2;
-  const double momentum = m1 * v0 / 2 - m2 * v0 / 2;
   DemSolver s(settings(dt), LinearSpringDashpot(contact(e)), WallSet{}, std::move(p));
   double first = -1, last = -1;
   while (s.time() < 1e-3) {
@@ -130,10 +94,30 @@ TEST(ContactLaw, HeadOnImpactOfUnequalSpheres) {
     }
   }
   const auto& q = s.particles();
-  const std::size_t big = q.id[0] == 0 ? 0 : 1, small = 1 - big;
-  EXPECT_NEAR((q.v[0][small] - q.v[0][big]) / v0, e, 0.005 * e);
-  EXPECT_NEAR(last - first + s.settings().time_step, tc, 0.01 * tc);
-  EXPECT_NEAR(q.mass[big] * q.v[0][big] + q.mass[small] * q.v[0][small], momentum, 1e-12 * m1 * v0);
+  const std::size_t left = q.id[0] == 0 ? 0 : 1, right = 1 - left;
+  return {(q.v[0][right] - q.v[0][left]) / v0, last - first + s.settings().time_step,
+          LinearSpringDashpot::contact_duration(1e4, eta, meff),
+          m1 * q.v[0][left] + m2 * q.v[0][right] - (m1 - m2) * v0 / 2, m1 * v0};
+}
+
+// Head-on impact of two equal particles, m* = m/2. Same expectations as the wall case.
+TEST(ContactLaw, HeadOnParticleImpactRestitutionAndDuration) {
+  for (double e : {0.1, 0.5, 0.9}) {
+    const ParticleImpact r = particle_impact(e, kRadius, kRadius);
+    EXPECT_NEAR(r.restitution, e, 0.005 * e) << "e = " << e;
+    EXPECT_NEAR(r.duration, r.expected_duration, 0.01 * r.expected_duration) << "e = " << e;
+  }
+}
+
+// Head-on impact of spheres of two sizes (radii r and r/2: masses 8:1), the pair loop's path
+// for beds of more than one kind of pair. Expected as for equal spheres, with m* = m1 m2 /
+// (m1 + m2), and the momentum kept to round-off (Newton's third law).
+TEST(ContactLaw, HeadOnImpactOfUnequalSpheres) {
+  const double e = 0.5;
+  const ParticleImpact r = particle_impact(e, kRadius, 0.5 * kRadius);
+  EXPECT_NEAR(r.restitution, e, 0.005 * e);
+  EXPECT_NEAR(r.duration, r.expected_duration, 0.01 * r.expected_duration);
+  EXPECT_NEAR(r.momentum_change, 0.0, 1e-12 * r.momentum_scale);
 }
 
 // A sphere set sliding without spin on a flat wall: Coulomb friction mu m g decelerates it and
