@@ -3,7 +3,13 @@
 # tube) for a short window from its packed bed, on 1 and 2 threads: simulated seconds per wall
 # hour and where the time goes (DEM, locating + void fraction, exchange, gas solver, output).
 #
-#   bash bench/case1.sh [--window SECONDS] [--threads "1 2"] [--repeat N]
+#   bash bench/case1.sh [--window SECONDS] [--threads "1 2"] [--repeat N] [--developed]
+#
+# --developed: from a developed bed instead of the packed one: Case 1 run 1.5 s from its packed
+# bed on two threads (once, some 6 minutes; kept as runs/bench/case1_developed_<key>), and each
+# run resumes a copy of its checkpoint for the window. A 20 s run spends nearly all its time in
+# a developed bed, where the DEM is cheaper than in the packed start (fewer contacts) and the
+# gas is the longer side (docs/results.md, "Cost", session 20).
 #
 # With --repeat N each thread count runs N times, interleaved (1 2 1 2 ...), and the median of
 # the simulated seconds per wall hour and of each part's share is printed after the runs.
@@ -19,12 +25,14 @@ cd "$(dirname "$0")/.."
 window=0.05
 threads="1 2"
 repeat=1
+developed=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --window) window="$2"; shift 2 ;;
     --threads) threads="$2"; shift 2 ;;
     --repeat) repeat="$2"; shift 2 ;;
-    *) echo "case1.sh: unknown option '$1' (--window, --threads, --repeat)" >&2; exit 2 ;;
+    --developed) developed=1; shift ;;
+    *) echo "case1.sh: unknown option '$1' (--window, --threads, --repeat, --developed)" >&2; exit 2 ;;
   esac
 done
 ember=build/ember
@@ -51,6 +59,27 @@ awk -v bed="$(realpath "$bed")" '
   END { print "restart:\n  read: " bed }
 ' cases/paper/case1.yaml | sed 's/^name: case1$/name: case1_bench/' > "$case_file"
 
+# The developed bed (--developed): 1.5 s of Case 1 from the packed bed, made once.
+developed_time=1.5
+if [ "$developed" -eq 1 ]; then
+  developed_dir="$work/case1_developed_$key"
+  if ! ls "$developed_dir"/checkpoint_*.h5 > /dev/null 2>&1; then
+    echo "== developing the Case 1 bed (once): $developed_time s of gas from the packed bed"
+    set +e
+    OMP_WAIT_POLICY=PASSIVE "$ember" run "$case_file" -o "$developed_dir" --overwrite \
+      --until "$developed_time" -t 2 > "$work/case1_developed_$key.log" 2>&1
+    code=$?
+    set -e
+    if [ "$code" -ne 4 ]; then
+      cat "$work/case1_developed_$key.log" >&2
+      echo "case1.sh: developing the bed failed (exit code $code)" >&2
+      exit 1
+    fi
+  fi
+  checkpoint=$(ls "$developed_dir"/checkpoint_*.h5 | sort | tail -n 1)
+  until_time=$(/usr/bin/python3 -c "print($developed_time + $window)")
+fi
+
 # OpenMP's waiting: left to the environment. libgomp's default (OMP_WAIT_POLICY unset: spin a
 # while, then sleep) is the fastest on a machine whose cores are free; with another job on the
 # cores, two spinning threads collapse and OMP_WAIT_POLICY=PASSIVE is the one to use (measured
@@ -60,10 +89,19 @@ summaries=()
 for r in $(seq 1 "$repeat"); do
 for t in $threads; do
   out="$work/case1/run_t${t}_r$r"
-  echo "== Case 1, $window s of gas on $t thread(s) (run $r of $repeat)"
   set +e
-  "$ember" run "$case_file" -o "$out" --overwrite --until "$window" -t "$t" \
-    > "$out.log" 2>&1
+  if [ "$developed" -eq 1 ]; then
+    echo "== Case 1 in its developed bed ($developed_time s), $window s of gas on $t thread(s) (run $r of $repeat)"
+    rm -rf "$out"
+    mkdir -p "$out"
+    find "$developed_dir" -maxdepth 1 -type f ! -name 'checkpoint_*' -exec cp {} "$out"/ \;
+    cp "$checkpoint" "$out"/
+    "$ember" resume "$out" --until "$until_time" -t "$t" > "$out.log" 2>&1
+  else
+    echo "== Case 1, $window s of gas on $t thread(s) (run $r of $repeat)"
+    "$ember" run "$case_file" -o "$out" --overwrite --until "$window" -t "$t" \
+      > "$out.log" 2>&1
+  fi
   code=$?
   set -e
   if [ "$code" -ne 0 ] && [ "$code" -ne 4 ]; then
@@ -71,9 +109,10 @@ for t in $threads; do
     echo "case1.sh: the run failed (exit code $code)" >&2
     exit "$code"
   fi
-  /usr/bin/python3 - "$out/summary.json" "$t" <<'PY'
+  /usr/bin/python3 - "$out/summary.json" "$t" "$window" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
+window = float(sys.argv[3])  # this run's simulated time (a resumed run's run_phase_time is more)
 sec = s["seconds"]
 # On two or more threads the DEM and the gas run side by side, and the next step's void fraction
 # follows the DEM beside the gas (src/coupling/coupled_solver.hpp): each one's own time is
@@ -87,7 +126,7 @@ parts = {"exchange (drag, heat; its gas side below)": sec["exchange"],
          "rest of the steps (the first void fraction)": step - sec["exchange"] - pair,
          "output (tube statistics, gas, particles, checkpoints)": output}
 total = sum(parts.values())
-print(f"threads {sys.argv[2]}: {s['run_phase_time']:.4g} s simulated in {total:.1f} s of wall "
+print(f"threads {sys.argv[2]}: {window:.4g} s simulated in {total:.1f} s of wall "
       f"time: {s['simulated_seconds_per_wall_hour']:.3g} simulated s per wall hour "
       f"(20 s of Case 1 in {20 / max(s['simulated_seconds_per_wall_hour'], 1e-12):.1f} h)")
 for name, v in parts.items():
@@ -100,7 +139,7 @@ if "gas_sources" in sec:
     print(f"    {'the gas side of the exchange (smoothing), own time':53s} "
           f"{sec['gas_sources']:8.2f} s  (before the gas, beside the DEM)")
 print(f"  gas steps of {s['gas_time_step']:g} s on {s['gas_cells']} cells: "
-      f"{1e3 * sec['gas'] / (s['run_phase_time'] / s['gas_time_step']):.2f} ms each; DEM "
+      f"{1e3 * sec['gas'] / (window / s['gas_time_step']):.2f} ms each; DEM "
       f"{s['particle_steps_per_second']:.3g} particle-steps/s over the run")
 PY
   summaries+=("$t:$out/summary.json")
@@ -108,15 +147,16 @@ done
 done
 if [ "$repeat" -gt 1 ]; then
   echo "== medians over $repeat runs"
-  /usr/bin/python3 - "${summaries[@]}" <<'PY'
+  /usr/bin/python3 - "$window" "${summaries[@]}" <<'PY'
 import json, statistics, sys
+window = float(sys.argv[1])
 runs = {}
-for arg in sys.argv[1:]:
+for arg in sys.argv[2:]:
     t, path = arg.split(":", 1)
     runs.setdefault(t, []).append(json.load(open(path)))
 for t, ss in runs.items():
     rate = [s["simulated_seconds_per_wall_hour"] for s in ss]
-    gas_ms = [1e3 * s["seconds"]["gas"] / (s["run_phase_time"] / s["gas_time_step"]) for s in ss]
+    gas_ms = [1e3 * s["seconds"]["gas"] / (window / s["gas_time_step"]) for s in ss]
     def share(key):
         def wall(s):
             sec = s["seconds"]
