@@ -79,7 +79,7 @@ constexpr int kStencil[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};
 // runs over them as vector code (a contact's law depends on no other contact's). The history
 // columns go in and come back updated; the loads come out. Kept on the stack of each thread.
 struct ContactBatch {
-  static constexpr std::uint32_t kCapacity = 128;  // a few KB a column pair: in the L1 cache
+  static constexpr std::uint32_t kCapacity = 128;  // 1 KB a column, 27 KB in all: in L1
   std::uint32_t size = 0;
   std::array<std::uint32_t, kCapacity> i, j, entry;  // the bodies and the list entry
   // Geometry and kinematics: d = x_j - x_i, |d|^2, the radii, velocities, spins, T_j - T_i.
