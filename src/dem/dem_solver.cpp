@@ -1035,89 +1035,85 @@ bool DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step,
     const double ri = a.radius;
     const std::uint32_t w0 = wall_offsets_[i];
     const std::uint32_t w1 = wall_offsets_[i + 1];
-    {
-      // Which wall features the particle touches now, with the contact vector.
-      std::array<Vec2, kMaxWallCandidates> contact_vector;
-      std::uint32_t touching_mask = 0;
-      for (std::uint32_t k = w0; k < w1 && k - w0 < kMaxWallCandidates; ++k) {
-        const std::uint32_t feature = wall_feature_[k];
+    // Which wall features the particle touches now, with the contact vector.
+    std::array<Vec2, kMaxWallCandidates> contact_vector;
+    std::uint32_t touching_mask = 0;
+    for (std::uint32_t k = w0; k < w1 && k - w0 < kMaxWallCandidates; ++k) {
+      const std::uint32_t feature = wall_feature_[k];
+      Vec2 c;
+      if (!walls_.closest_point(feature, xi, wall_shift_[walls_.feature_wall(feature)], c)) {
+        continue;
+      }
+      const Vec2 d = c - xi;
+      const double d2 = dot(d, d);
+      if (d2 < ri * ri && d2 > 0) {
+        touching_mask |= 1U << (k - w0);
+        contact_vector[k - w0] = d;
+      }
+    }
+    // A particle passing from one face of a wall to the next (over a polygon's vertex) keeps its
+    // tangential spring and rolling angle: a contact that starts on a feature takes the history
+    // of a contact with the same wall that ends in this step.
+    for (std::uint32_t k = w0; k < w1 && k - w0 < kMaxWallCandidates; ++k) {
+      const bool starts = (touching_mask >> (k - w0) & 1U) && wall_tx_[k] == 0 &&
+                          wall_ty_[k] == 0 && wall_roll_[k] == 0;
+      if (!starts) continue;
+      const std::uint32_t wall = walls_.feature_wall(wall_feature_[k]);
+      for (std::uint32_t e = w0; e < w1 && e - w0 < kMaxWallCandidates; ++e) {
+        const bool ends = !(touching_mask >> (e - w0) & 1U) &&
+                          (wall_tx_[e] != 0 || wall_ty_[e] != 0 || wall_roll_[e] != 0);
+        if (!ends || walls_.feature_wall(wall_feature_[e]) != wall) continue;
+        wall_tx_[k] = wall_tx_[e];
+        wall_ty_[k] = wall_ty_[e];
+        wall_roll_[k] = wall_roll_[e];
+        wall_tx_[e] = wall_ty_[e] = wall_roll_[e] = 0;
+        break;
+      }
+    }
+    for (std::uint32_t k = w0; k < w1; ++k) {
+      const std::uint32_t feature = wall_feature_[k];
+      const std::uint32_t wall = walls_.feature_wall(feature);
+      Vec2 d{};
+      bool touching = false;
+      if (k - w0 < kMaxWallCandidates) {
+        touching = touching_mask >> (k - w0) & 1U;
+        d = contact_vector[k - w0];
+      } else {  // beyond the small table: no history hand-over, same contact test
         Vec2 c;
-        if (!walls_.closest_point(feature, xi, wall_shift_[walls_.feature_wall(feature)], c)) {
-          continue;
-        }
-        const Vec2 d = c - xi;
-        const double d2 = dot(d, d);
-        if (d2 < ri * ri && d2 > 0) {
-          touching_mask |= 1U << (k - w0);
-          contact_vector[k - w0] = d;
+        if (walls_.closest_point(feature, xi, wall_shift_[wall], c)) {
+          d = c - xi;
+          touching = dot(d, d) < ri * ri && dot(d, d) > 0;
         }
       }
-      // A particle passing from one face of a wall to the next (over a polygon's vertex) keeps its
-      // tangential spring and rolling angle: a contact that starts on a feature takes the history
-      // of a contact with the same wall that ends in this step.
-      for (std::uint32_t k = w0; k < w1 && k - w0 < kMaxWallCandidates; ++k) {
-        const bool starts = (touching_mask >> (k - w0) & 1U) && wall_tx_[k] == 0 &&
-                            wall_ty_[k] == 0 && wall_roll_[k] == 0;
-        if (!starts) continue;
-        const std::uint32_t wall = walls_.feature_wall(wall_feature_[k]);
-        for (std::uint32_t e = w0; e < w1 && e - w0 < kMaxWallCandidates; ++e) {
-          const bool ends = !(touching_mask >> (e - w0) & 1U) &&
-                            (wall_tx_[e] != 0 || wall_ty_[e] != 0 || wall_roll_[e] != 0);
-          if (!ends || walls_.feature_wall(wall_feature_[e]) != wall) continue;
-          wall_tx_[k] = wall_tx_[e];
-          wall_ty_[k] = wall_ty_[e];
-          wall_roll_[k] = wall_roll_[e];
-          wall_tx_[e] = wall_ty_[e] = wall_roll_[e] = 0;
-          break;
-        }
+      if (!touching) {
+        wall_tx_[k] = wall_ty_[k] = wall_roll_[k] = wall_heat_[k] = 0;
+        continue;
       }
-      for (std::uint32_t k = w0; k < w1; ++k) {
-        const std::uint32_t feature = wall_feature_[k];
-        const std::uint32_t wall = walls_.feature_wall(feature);
-        Vec2 d{};
-        bool touching = false;
-        if (k - w0 < kMaxWallCandidates) {
-          touching = touching_mask >> (k - w0) & 1U;
-          d = contact_vector[k - w0];
-        } else {  // beyond the small table: no history hand-over, same contact test
-          Vec2 c;
-          if (walls_.closest_point(feature, xi, wall_shift_[wall], c)) {
-            d = c - xi;
-            touching = dot(d, d) < ri * ri && dot(d, d) > 0;
-          }
-        }
-        if (!touching) {
-          wall_tx_[k] = wall_ty_[k] = wall_roll_[k] = wall_heat_[k] = 0;
-          continue;
-        }
-        ++pw_contacts;
-        const double d2 = dot(d, d);
-        const double dist = std::sqrt(d2);
-        const Vec2 nrm = (1.0 / dist) * d;
-        ContactInput in;
-        in.normal = nrm;
-        in.overlap = ri - dist;
-        in.relative_velocity =
-            Vec2{{a.vx, a.vy}} + cross(a.omega, dist * nrm) - wall_velocity_[wall];
-        in.relative_omega = a.omega;
-        in.effective_mass = a.mass;
-        in.rolling_inertia = rolling ? inertia_about_surface(p_.inertia[i], a.mass, ri) : 0.0;
-        in.time_step = dt;
-        ContactHistory h{{{wall_tx_[k], wall_ty_[k]}}, wall_roll_[k]};
-        const ContactOutput out = law(in, h);
-        wall_tx_[k] = h.tangential_displacement[0];
-        wall_ty_[k] = h.tangential_displacement[1];
-        wall_roll_[k] = h.rolling_angle;
-        f += out.normal_force + out.tangential_force;
-        torque += cross(dist * nrm, out.tangential_force) + out.rolling_torque;
-        // Eqs. 16-17: sphere against a plane, contact radius a^2 = r^2 - dist^2.
-        const WallProperties& wp = walls_.walls[wall];
-        double q = 0;
-        if (!wp.adiabatic)
-          q = two_k_pw * std::sqrt(ri * ri - d2) * (wp.temperature - a.temperature);
-        wall_heat_[k] = q;
-        heat += q;
-      }
+      ++pw_contacts;
+      const double d2 = dot(d, d);
+      const double dist = std::sqrt(d2);
+      const Vec2 nrm = (1.0 / dist) * d;
+      ContactInput in;
+      in.normal = nrm;
+      in.overlap = ri - dist;
+      in.relative_velocity = Vec2{{a.vx, a.vy}} + cross(a.omega, dist * nrm) - wall_velocity_[wall];
+      in.relative_omega = a.omega;
+      in.effective_mass = a.mass;
+      in.rolling_inertia = rolling ? inertia_about_surface(p_.inertia[i], a.mass, ri) : 0.0;
+      in.time_step = dt;
+      ContactHistory h{{{wall_tx_[k], wall_ty_[k]}}, wall_roll_[k]};
+      const ContactOutput out = law(in, h);
+      wall_tx_[k] = h.tangential_displacement[0];
+      wall_ty_[k] = h.tangential_displacement[1];
+      wall_roll_[k] = h.rolling_angle;
+      f += out.normal_force + out.tangential_force;
+      torque += cross(dist * nrm, out.tangential_force) + out.rolling_torque;
+      // Eqs. 16-17: sphere against a plane, contact radius a^2 = r^2 - dist^2.
+      const WallProperties& wp = walls_.walls[wall];
+      double q = 0;
+      if (!wp.adiabatic) q = two_k_pw * std::sqrt(ri * ri - d2) * (wp.temperature - a.temperature);
+      wall_heat_[k] = q;
+      heat += q;
     }
 
     load[i] = {f[0], f[1], torque, heat};
