@@ -18,6 +18,8 @@
 # Stop other runs first (`kill -STOP`): a second job on the two cores shows up in the figures.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# shellcheck source=bench/resume_copy.sh
+source bench/resume_copy.sh
 
 usage="usage: bash bench/ab.sh BIN_A BIN_B [--case FILE | --resume DIR] [--until SECONDS] [--rounds N] [--threads T]"
 [ $# -ge 2 ] || { echo "$usage" >&2; exit 2; }
@@ -67,10 +69,7 @@ for r in $(seq 1 "$rounds"); do
     out="$work/$w"
     set +e
     if [ -n "$resume" ]; then
-      rm -rf "$out"
-      mkdir -p "$out"
-      find "$resume" -maxdepth 1 -type f ! -name 'checkpoint_*' -exec cp {} "$out"/ \;
-      cp "$checkpoint" "$out"/
+      copy_for_resume "$resume" "$out"
       "$bin" resume "$out" --until "$until" -t "$threads" > "$out.log" 2>&1
     else
       "$bin" run "$case_file" -o "$out" --overwrite --until "$until" -t "$threads" > "$out.log" 2>&1

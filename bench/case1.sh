@@ -21,6 +21,8 @@
 # seconds per wall hour) on this 2-core machine. Needs a build (bash tools/quickstart.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# shellcheck source=bench/resume_copy.sh
+source bench/resume_copy.sh
 
 window=0.05
 threads="1 2"
@@ -76,7 +78,6 @@ if [ "$developed" -eq 1 ]; then
       exit 1
     fi
   fi
-  checkpoint=$(ls "$developed_dir"/checkpoint_*.h5 | sort | tail -n 1)
   until_time=$(/usr/bin/python3 -c "print($developed_time + $window)")
 fi
 
@@ -92,10 +93,7 @@ for t in $threads; do
   set +e
   if [ "$developed" -eq 1 ]; then
     echo "== Case 1 in its developed bed ($developed_time s), $window s of gas on $t thread(s) (run $r of $repeat)"
-    rm -rf "$out"
-    mkdir -p "$out"
-    find "$developed_dir" -maxdepth 1 -type f ! -name 'checkpoint_*' -exec cp {} "$out"/ \;
-    cp "$checkpoint" "$out"/
+    copy_for_resume "$developed_dir" "$out"
     "$ember" resume "$out" --until "$until_time" -t "$t" > "$out.log" 2>&1
   else
     echo "== Case 1, $window s of gas on $t thread(s) (run $r of $repeat)"
