@@ -15,6 +15,22 @@ using test::kRadius;
 using test::one_particle;
 using test::settings;
 
+// Steps s until a contact that `count` counts has begun and ended (at most 1 ms of steps):
+// its duration, from the first step that saw it to the last, plus one step.
+double contact_duration(DemSolver& s, std::int64_t DemStatistics::*count) {
+  double first = -1, last = -1;
+  while (s.time() < 1e-3) {
+    s.step();
+    if (s.statistics().*count > 0) {
+      if (first < 0) first = s.time();
+      last = s.time();
+    } else if (first >= 0) {
+      break;
+    }
+  }
+  return last - first + s.settings().time_step;
+}
+
 // Runs a head-on impact and returns {rebound/impact speed, contact duration}.
 struct Impact {
   double restitution;
@@ -27,17 +43,8 @@ Impact wall_impact(double e, int pieces, double x_hit) {
   const double tc = LinearSpringDashpot::contact_duration(1e4, 0, m);
   DemSolver s(settings(tc / 1000), LinearSpringDashpot(contact(e)), floor_wall(-0.01, 0.01, pieces),
               one_particle({{x_hit, kRadius + 1e-5}}, {{0, -v0}}));
-  double first = -1, last = -1;
-  while (s.time() < 1e-3) {
-    s.step();
-    if (s.statistics().wall_contacts > 0) {
-      if (first < 0) first = s.time();
-      last = s.time();
-    } else if (first >= 0) {
-      break;
-    }
-  }
-  return {s.particles().v[1][0] / v0, last - first + s.settings().time_step};
+  const double duration = contact_duration(s, &DemStatistics::wall_contacts);
+  return {s.particles().v[1][0] / v0, duration};
 }
 
 // Head-on particle-wall impact. Expected: rebound/impact speed = e (the damping of
@@ -83,19 +90,10 @@ ParticleImpact particle_impact(double e, double r1, double r2) {
   p.v[0][0] = v0 / 2;
   p.v[0][1] = -v0 / 2;
   DemSolver s(settings(dt), LinearSpringDashpot(contact(e)), WallSet{}, std::move(p));
-  double first = -1, last = -1;
-  while (s.time() < 1e-3) {
-    s.step();
-    if (s.statistics().particle_contacts > 0) {
-      if (first < 0) first = s.time();
-      last = s.time();
-    } else if (first >= 0) {
-      break;
-    }
-  }
+  const double duration = contact_duration(s, &DemStatistics::particle_contacts);
   const auto& q = s.particles();
   const std::size_t left = q.id[0] == 0 ? 0 : 1, right = 1 - left;
-  return {(q.v[0][right] - q.v[0][left]) / v0, last - first + s.settings().time_step,
+  return {(q.v[0][right] - q.v[0][left]) / v0, duration,
           LinearSpringDashpot::contact_duration(1e4, eta, meff),
           m1 * q.v[0][left] + m2 * q.v[0][right] - (m1 - m2) * v0 / 2, m1 * v0};
 }
