@@ -3,15 +3,14 @@
 #include <fmt/format.h>
 
 #include <Eigen/IterativeLinearSolvers>
-#include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
 #include <algorithm>
 #include <array>
-#include <cstdint>
 #include <span>
 #include <type_traits>
 
 #include "cfd/dilu_preconditioner.hpp"
+#include "cfd/sparse_ldlt.hpp"
 #include "core/error.hpp"
 
 namespace ember::cfd {
@@ -57,38 +56,24 @@ class EigenIterativeSolver final : public LinearSolver {
   EigenSolver solver_;
 };
 
-// Eigen's SimplicialLDLT (AMD ordering, the lower triangle read) with the matrix's symmetric
-// permutation P A P^T done by a gather through a map built once per pattern, in place of
-// Eigen's per-factorisation twist (a counting pass, a scatter and a temporary matrix: some 11% of
-// the factorisation on the coupled beds' pressure matrix). The permuted matrix has the values
-// Eigen's twist gives, where it puts them, so the factors are the same to the bit.
-class PermutedLdlt : public Eigen::SimplicialLDLT<SparseMatrix> {
+// SparseLdlt (Eigen's SimplicialLDLT to the bit, its pattern work done once: sparse_ldlt.hpp)
+// with the interface of Eigen's direct solvers that EigenDirectSolver uses.
+class LdltFactors {
  public:
-  void analyzePattern(const SparseMatrix& a) {
-    Eigen::SimplicialLDLT<SparseMatrix>::analyzePattern(a);
-    // Eigen's own twist applied to the entries' positions in a (exact as doubles).
-    SparseMatrix positions = a;
-    for (Eigen::Index k = 0; k < positions.nonZeros(); ++k) {
-      positions.valuePtr()[k] = static_cast<double>(k);
-    }
-    permuted_.resize(a.rows(), a.cols());
-    permuted_.selfadjointView<Eigen::Upper>() =
-        positions.selfadjointView<Eigen::Lower>().twistedBy(m_P);
-    source_.resize(static_cast<std::size_t>(permuted_.nonZeros()));
-    for (std::size_t j = 0; j < source_.size(); ++j) {
-      source_[j] = static_cast<std::int32_t>(permuted_.valuePtr()[j]);
-    }
+  void analyzePattern(const SparseMatrix& a) { ldlt_.analyse(a); }
+  void factorize(const SparseMatrix& a) { ok_ = ldlt_.factorize(a); }
+  [[nodiscard]] Eigen::ComputationInfo info() const {
+    return ok_ ? Eigen::Success : Eigen::NumericalIssue;
   }
-  void factorize(const SparseMatrix& a) {
-    double* to = permuted_.valuePtr();
-    const double* from = a.valuePtr();
-    for (std::size_t j = 0; j < source_.size(); ++j) to[j] = from[source_[j]];
-    factorize_preordered<true>(permuted_);
+  void solve_into(const Vector& b, Vector& x) {
+    x.resize(b.size());
+    const auto n = static_cast<std::size_t>(b.size());
+    ldlt_.solve({b.data(), n}, {x.data(), n});
   }
 
  private:
-  SparseMatrix permuted_;             // P A P^T, upper triangle
-  std::vector<std::int32_t> source_;  // entry j of permuted_ is entry source_[j] of A
+  SparseLdlt ldlt_;
+  bool ok_ = false;
 };
 
 // Sparse direct factorisation. The fill-reducing ordering and symbolic analysis are done once
@@ -126,7 +111,11 @@ class EigenDirectSolver final : public LinearSolver {
   SolveReport solve(const SparseMatrix& a, const Vector& b, Vector& x,
                     std::string_view what) override {
     prepare(a, what);
-    x = solver_.solve(b);
+    if constexpr (requires { solver_.solve_into(b, x); }) {
+      solver_.solve_into(b, x);  // without a temporary
+    } else {
+      x = solver_.solve(b);
+    }
     const double b_norm = b.norm();
     residual_ = b;
     residual_.noalias() -= a * x;
@@ -162,10 +151,8 @@ class LaggedCholeskyCg final : public LinearSolver {
   explicit LaggedCholeskyCg(const LinearSolverSettings& s) : settings_(s) {}
 
   void prepare(const SparseMatrix& a, std::string_view what) override {
-    if (!analysed_ || a.nonZeros() != non_zeros_) {
-      factors_.analyzePattern(a);
-      analysed_ = true;
-      non_zeros_ = a.nonZeros();
+    if (!factors_.analysed_for(a)) {
+      factors_.analyse(a);
       stale_ = true;
     }
     if (stale_) refactor(a, what);
@@ -197,7 +184,7 @@ class LaggedCholeskyCg final : public LinearSolver {
         since_refresh = 0;
       }
       if (since_refresh == 0) {
-        z_ = factors_.solve(r_);
+        solve_with_factors(r_, z_);
         p_ = z_;
         rz_ = r_.dot(z_);
       }
@@ -209,7 +196,7 @@ class LaggedCholeskyCg final : public LinearSolver {
       ++iterations;
       ++since_refresh;
       if (r_norm <= target) break;
-      z_ = factors_.solve(r_);
+      solve_with_factors(r_, z_);
       const double rz_new = r_.dot(z_);
       p_ = z_ + (rz_new / rz_) * p_;
       rz_ = rz_new;
@@ -228,9 +215,14 @@ class LaggedCholeskyCg final : public LinearSolver {
   static constexpr int kRefreshIterations = 3;
   static constexpr int kMaxLaggedIterations = 8;
 
+  void solve_with_factors(const Vector& r, Vector& z) {
+    z.resize(r.size());
+    const auto n = static_cast<std::size_t>(r.size());
+    factors_.solve({r.data(), n}, {z.data(), n});
+  }
+
   void refactor(const SparseMatrix& a, std::string_view what) {
-    factors_.factorize(a);
-    if (factors_.info() != Eigen::Success) {
+    if (!factors_.factorize(a)) {
       throw RunError(
           fmt::format("cfd: the {} factorisation failed on the {} equation (matrix not positive?)",
                       settings_.type, what));
@@ -239,9 +231,8 @@ class LaggedCholeskyCg final : public LinearSolver {
   }
 
   LinearSolverSettings settings_;
-  Eigen::SimplicialLDLT<SparseMatrix> factors_;
-  bool analysed_ = false, stale_ = true;
-  Eigen::Index non_zeros_ = 0;
+  SparseLdlt factors_;
+  bool stale_ = true;
   Vector r_, z_, p_, q_;
   double rz_ = 0.0;
 };
@@ -273,7 +264,7 @@ const std::array<Entry, 8> kSolvers{{
     {"bicgstab_dilu", make<Eigen::BiCGSTAB<SparseMatrix, DiluPreconditioner>>},
     {"cg_ic", make<Eigen::ConjugateGradient<SparseMatrix, kFull, Ic>>},
     {"cg_diagonal", make<Eigen::ConjugateGradient<SparseMatrix, kFull, Jacobi>>},
-    {"direct_ldlt", make_direct<PermutedLdlt>},
+    {"direct_ldlt", make_direct<LdltFactors>},
     {"direct_lu", make_direct<Eigen::SparseLU<SparseMatrix>>},
     {"cg_lagged_cholesky",
      [](const LinearSolverSettings& s) -> std::unique_ptr<LinearSolver> {

@@ -12,12 +12,13 @@
 // kernel along x or y, the "bandwidth" of Sun & Xiao over sqrt 2). The boundary fluxes vanish and
 // the face fluxes cancel in pairs, so sum_c V_c phi~_c = sum_c V_c phi_c to round-off: the solids
 // volume, the momentum and the heat given to the gas are conserved exactly. A uniform field is
-// left as it is. The matrix depends on the mesh only, so it is factorised once (sparse LDL^T) and
-// each smoothing is two triangular solves; the orthogonal part of the face diffusion only (the
-// non-orthogonal correction would make it iterative, and the kernel's exact shape is no target).
-// Several fields are solved together, their values side by side in each row, so that the
-// factor (larger than a core's cache on the cases' meshes) is read once for all of them; the
-// arithmetic is that of Eigen's SimplicialLDLT::solve, field by field, to the bit.
+// left as it is. The matrix depends on the mesh only, so it is factorised once (sparse LDL^T,
+// cfd/sparse_ldlt.hpp) and each smoothing is two triangular solves; the orthogonal part of the
+// face diffusion only (the non-orthogonal correction would make it iterative, and the kernel's
+// exact shape is no target). Several fields are solved together, their values side by side in
+// each row, so that the factor (larger than a core's cache on the cases' meshes) is read once
+// for all of them; the arithmetic is that of Eigen's SimplicialLDLT::solve, field by field, to
+// the bit.
 //
 // Usage: CellSmoothing s(mesh, 0.002); CellSmoothing::Work w; s.smooth(per_volume_field, w);
 // The object is not changed by smoothing: threads may smooth at once, each with its own Work.
@@ -29,6 +30,7 @@
 #include <vector>
 
 #include "cfd/linear_system.hpp"
+#include "cfd/sparse_ldlt.hpp"
 #include "mesh/mesh.hpp"
 
 namespace ember::coupling {
@@ -49,17 +51,13 @@ class CellSmoothing {
   void smooth(std::span<const std::span<double>> fields, Work& work) const;
 
  private:
-  // Solves L D L^T y = P V phi for `Fields` fields at once, P^T y into them.
+  // Solves L D L^T y = P V phi for `Fields` fields at once (at most SparseLdlt::kMaxFields),
+  // P^T y into them.
   template <int Fields>
   void solve(std::span<const std::span<double>> fields, Work& work) const;
 
   const mesh::Mesh& mesh_;
-  // P A P^T = L D L^T (SimplicialLDLT with AMD), kept as plain arrays: L's strictly lower
-  // part by columns (rows ascending within a column, as Eigen stores it), 1 / D, and P as
-  // the row each cell goes to.
-  std::vector<int> column_start_, row_;
-  std::vector<double> value_, inverse_diagonal_;
-  std::vector<int> permuted_row_;
+  cfd::SparseLdlt factors_;  // P A P^T = L D L^T (Eigen's SimplicialLDLT with AMD, to the bit)
 };
 
 }  // namespace ember::coupling

@@ -12,6 +12,7 @@
 #include "cfd/dilu_preconditioner.hpp"
 #include "cfd/discretisation.hpp"
 #include "cfd/linear_solver.hpp"
+#include "cfd/sparse_ldlt.hpp"
 #include "cfd_unit_util.hpp"
 #include "core/error.hpp"
 
@@ -158,6 +159,68 @@ TEST(LinearSolver, DirectLdltIsEigensSimplicialLdltToTheBit) {
     solver->solve(*a, b, x, "test");
     EXPECT_EQ((x - expected).cwiseAbs().maxCoeff(), 0.0);
   }
+}
+
+// SparseLdlt's factors are Eigen's SimplicialLDLT's to the bit (the same ordering, the same
+// arithmetic in the same order: sparse_ldlt.hpp), and a panel of three right-hand sides solved
+// at once gives each one's solution alone, to the bit.
+TEST(SparseLdlt, FactorsAreEigensAndAPanelSolvesEachFieldAsAlone) {
+  const mesh::Mesh m = testing::distorted_mesh(12);
+  SparsityPattern pattern(m);
+  SparseMatrix a = pattern.make_matrix();
+  pattern.fill(poisson(m), a);
+  SparseLdlt ldlt;
+  ldlt.analyse(a);
+  ASSERT_TRUE(ldlt.factorize(a));
+  Eigen::SimplicialLDLT<SparseMatrix> eigen(a);
+  ASSERT_EQ(eigen.info(), Eigen::Success);
+  const int n = m.n_cells();
+  std::vector<Vector> b;
+  for (int f = 0; f < 3; ++f) b.push_back(Vector::LinSpaced(n, 1.0 + f, -2.0 * f));
+  std::vector<double> panel(static_cast<std::size_t>(3 * n));
+  for (int f = 0; f < 3; ++f) {
+    const Vector expected = eigen.solve(b[f]);
+    Vector x(n);
+    ldlt.solve({b[f].data(), static_cast<std::size_t>(n)}, {x.data(), static_cast<std::size_t>(n)});
+    EXPECT_EQ((x - expected).cwiseAbs().maxCoeff(), 0.0) << "field " << f;
+    for (int c = 0; c < n; ++c) panel[3 * ldlt.factor_row(c) + f] = b[f][c];
+  }
+  ldlt.solve_panel(panel, 3);
+  for (int f = 0; f < 3; ++f) {
+    const Vector expected = eigen.solve(b[f]);
+    for (int c = 0; c < n; ++c) {
+      ASSERT_EQ(panel[3 * ldlt.factor_row(c) + f], expected[c]) << "field " << f << " cell " << c;
+    }
+  }
+}
+
+// A zero pivot is reported, not divided by, and the factorisation after it starts clean: the
+// Neumann Laplacian (rows summing to zero) is singular, its last pivot zero in exact arithmetic;
+// a matrix of another pattern is an error naming both sizes.
+TEST(SparseLdlt, ReportsAZeroPivotAndRefusesAnotherPattern) {
+  SparseMatrix singular(2, 2), regular(2, 2);
+  singular.insert(0, 0) = 1.0;
+  singular.insert(1, 0) = -1.0;
+  singular.insert(0, 1) = -1.0;
+  singular.insert(1, 1) = 1.0;
+  singular.makeCompressed();
+  regular = singular;
+  regular.coeffRef(1, 1) = 3.0;  // pivots 1 and 2
+  SparseLdlt ldlt;
+  ldlt.analyse(singular);
+  EXPECT_FALSE(ldlt.factorize(singular));
+  ASSERT_TRUE(ldlt.factorize(regular));
+  const std::array<double, 2> b{1.0, 0.0};
+  std::array<double, 2> x{};
+  ldlt.solve(b, x);  // [1 -1; -1 3] x = (1, 0): x = (1.5, 0.5)
+  EXPECT_DOUBLE_EQ(x[0], 1.5);
+  EXPECT_DOUBLE_EQ(x[1], 0.5);
+  const mesh::Mesh m = testing::distorted_mesh(4);
+  SparsityPattern pattern(m);
+  SparseMatrix other = pattern.make_matrix();
+  pattern.fill(poisson(m), other);
+  EXPECT_THAT([&] { static_cast<void>(ldlt.factorize(other)); },
+              ::testing::ThrowsMessage<Error>(HasSubstr("the pattern analysed has 2 rows")));
 }
 
 // A tridiagonal matrix's graph has no triangles, so its LU has no fill and DILU is exact
