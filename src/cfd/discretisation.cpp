@@ -103,12 +103,21 @@ void diffusive_flux(const mesh::Mesh& m, std::span<const double> gamma,
     if (!grad.empty()) value += gamma[f] * dot(k, face_gradient(m, grad, f));
     flux[f] = value;
   }
-  for (int f = ni; f < nf; ++f) {  // a few hundred faces: serial
+  boundary_diffusive_flux(
+      m, gamma, bc, phi, grad,
+      flux.subspan(static_cast<std::size_t>(ni), static_cast<std::size_t>(nf - ni)));
+}
+
+void boundary_diffusive_flux(const mesh::Mesh& m, std::span<const double> gamma,
+                             const BoundaryCoefficients& bc, std::span<const double> phi,
+                             std::span<const Vec3> grad, std::span<double> flux) {
+  const int ni = m.n_internal_faces();
+  for (int f = ni; f < m.n_faces(); ++f) {  // a few hundred faces: serial
     const int b = f - ni;
     const int p = m.owner[f];
     double value = bc.gradient_internal[b] * phi[p] + bc.gradient_boundary[b];
     if (!grad.empty()) value += bc.gradient_internal[b] * dot(grad[p], boundary_skew(m, f));
-    flux[f] = gamma[f] * m.face_areas[f] * value;
+    flux[b] = gamma[f] * m.face_areas[f] * value;
   }
 }
 

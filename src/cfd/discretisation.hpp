@@ -27,6 +27,11 @@ void add_diffusion(const mesh::Mesh& m, std::span<const double> gamma,
 void diffusive_flux(const mesh::Mesh& m, std::span<const double> gamma,
                     const BoundaryCoefficients& bc, std::span<const double> phi,
                     std::span<const Vec3> grad, std::span<double> flux);
+// The same on the boundary faces alone: flux[f - n_internal_faces()] (a wall's heat flux each
+// gas step without the internal faces' work).
+void boundary_diffusive_flux(const mesh::Mesh& m, std::span<const double> gamma,
+                             const BoundaryCoefficients& bc, std::span<const double> phi,
+                             std::span<const Vec3> grad, std::span<double> flux);
 
 // div(F phi): implicit upwind plus the scheme's deferred correction from the current phi and
 // its gradient (Ferziger & Peric Eq. 5.62). Boundary faces take phi_b from the condition.

@@ -76,10 +76,9 @@ std::vector<double> ScalarTransport::boundary_values() const {
 }
 
 std::vector<double> ScalarTransport::boundary_diffusive_flux(std::span<const double> gamma) const {
-  const mesh::Mesh& m = *mesh_;
-  std::vector<double> flux(m.n_faces());
-  diffusive_flux(m, gamma, bc_, phi_, grad_, flux);
-  return {flux.begin() + m.n_internal_faces(), flux.end()};
+  std::vector<double> flux(static_cast<std::size_t>(mesh_->n_boundary_faces()));
+  cfd::boundary_diffusive_flux(*mesh_, gamma, bc_, phi_, grad_, flux);
+  return flux;
 }
 
 double ScalarTransport::iterate(const ScalarEquationTerms& t) {
