@@ -163,11 +163,13 @@ TEST(ContactLaw, RollingFrictionStopsSphereInPredictedTime) {
 // An 84-face polygon of radius 20 mm centred at the origin: the paper's tube as the mesh draws it.
 WallSet polygon_tube(double radius, int faces) {
   WallSet tube;
+  tube.vertices.reserve(static_cast<std::size_t>(faces));
   for (int k = 0; k < faces; ++k) {
     const double phi = 2 * std::numbers::pi * k / faces;
     tube.vertices.push_back({{radius * std::cos(phi), radius * std::sin(phi)}});
   }
   std::vector<std::array<std::uint32_t, 2>> segs;
+  segs.reserve(static_cast<std::size_t>(faces));
   for (int k = 0; k < faces; ++k) {
     segs.push_back({static_cast<std::uint32_t>(k), static_cast<std::uint32_t>((k + 1) % faces)});
   }
