@@ -226,13 +226,14 @@ std::string GasRun::summary_json() const {
   const auto& b = solver_.balance();
   std::string out = fmt::format(
       "  \"gas_time_step\": {:.9g},\n  \"gas_cells\": {},\n"
+      "  \"gas_steps_with_exchange_ahead\": {},\n"
       "  \"seconds\": {{\"dem\": {:.6g}, \"locate_and_void_fraction\": {:.6g}, \"exchange\": "
       "{:.6g}, \"gas_sources\": {:.6g}, \"gas\": {:.6g}, \"energy_beside_turbulence\": "
       "{:.6g}, \"dem_and_gas\": {:.6g}, \"step\": {:.6g}, "
       "\"tube_statistics_and_gas_output\": {:.6g}}},\n"
       "  \"last_exchange\": {{\"force_on_particles\": [{:.9g}, {:.9g}], \"force_on_gas\": "
       "[{:.9g}, {:.9g}], \"heat_to_particles\": {:.9g}, \"heat_to_gas\": {:.9g}}}",
-      solver_.time_step(), setup_.mesh.n_cells(), s.dem, s.locate_and_void_fraction, s.exchange,
+      solver_.time_step(), setup_.mesh.n_cells(), s.exchanges_ahead, s.dem, s.locate_and_void_fraction, s.exchange,
       s.gas_sources, s.gas, s.energy_beside_turbulence, s.dem_and_gas, s.step, output_seconds_,
       b.force_on_particles[0], b.force_on_particles[1], b.force_on_gas[0], b.force_on_gas[1],
       b.heat_to_particles, b.heat_to_gas);

@@ -6,7 +6,10 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <cstring>
 #include <exception>
+#include <mutex>
+#include <thread>
 
 #include "core/error.hpp"
 #include "core/timer.hpp"
@@ -103,22 +106,37 @@ void CoupledSolver::reconstruct_gas_velocity() {
   }
 }
 
-void CoupledSolver::exchange_with_particles() {
+const std::vector<double>& CoupledSolver::exchange_gas_temperature() const {
+  // With smoothing the particles see the gas temperature smoothed (smooth_gas_temperature).
+  return void_fraction_.smoothing() && energy_ ? smoothed_temperature_ : gas_temperature();
+}
+
+ExchangeInputs CoupledSolver::prepare_exchange() {
   const auto nc = static_cast<std::size_t>(mesh_->n_cells());
   reconstruct_gas_velocity();
-  dem::ParticleStore2& p = dem_->particles();
   const auto& u = flow_->velocity();
   cell_velocity_.resize(nc);
   for (std::size_t c = 0; c < nc; ++c) cell_velocity_[c] = {{u[c][0], u[c][1]}};
-  // With smoothing the particles see the gas temperature smoothed (smooth_gas_temperature).
-  const std::vector<double>* t_gas =
-      void_fraction_.smoothing() && energy_ ? &smoothed_temperature_ : &gas_temperature();
+  const std::vector<double>& t_gas = exchange_gas_temperature();
   if (gradients_) {
-    slopes_.fit(*mesh_, *gradients_, gas_velocity_, void_fraction_.void_fraction(), *t_gas);
+    slopes_.fit(*mesh_, *gradients_, gas_velocity_, void_fraction_.void_fraction(), t_gas);
   }
-  exchange(*mesh_, void_fraction_.shares(), settings_.models, gas_.gas, settings_.gravity,
-           settings_.void_fraction.depth, gas_velocity_, *t_gas, void_fraction_.void_fraction(),
-           cell_velocity_, p, sources_, gradients_ ? &slopes_ : nullptr);
+  return {mesh_,
+          &void_fraction_.shares(),
+          settings_.models,
+          gas_.gas,
+          settings_.gravity,
+          settings_.void_fraction.depth,
+          &gas_velocity_,
+          &t_gas,
+          &void_fraction_.void_fraction(),
+          &cell_velocity_,
+          gradients_ ? &slopes_ : nullptr};
+}
+
+void CoupledSolver::finish_exchange(const ExchangeInputs& in) {
+  dem::ParticleStore2& p = dem_->particles();
+  exchange_share_out(in, p, sources_);
   if (!energy_) {
     std::fill(p.external_heat_rate.begin(), p.external_heat_rate.end(), 0.0);
     std::fill(sources_.heat.begin(), sources_.heat.end(), 0.0);
@@ -132,9 +150,111 @@ void CoupledSolver::exchange_with_particles() {
     balance_.force_on_particles[1] += p.external_force[1][i];
     balance_.heat_to_particles += p.external_heat_rate[i];
   }
+}
+
+void CoupledSolver::exchange_with_particles() {
+  const ExchangeInputs in = prepare_exchange();
+  dem::ParticleStore2& p = dem_->particles();
+  exchange_begin(in, p, sources_);
+  // Each particle's loads in parallel (exchange.hpp); the share-out in particle order after.
+  exchange_all_particles(in, p, sources_);
+  finish_exchange(in);
   // The gas step takes the void fraction of this exchange; step 1 of the next one overwrites
   // void_fraction_ beside it.
   flow_->void_fraction() = void_fraction_.void_fraction();
+}
+
+namespace {
+constexpr std::size_t kExchangeBlock = 1024;  // particles per block of the exchange ahead
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+}  // namespace
+
+void CoupledSolver::swap_exchange_results() {
+  dem::ParticleStore2& p = dem_->particles();
+  std::swap(gas_velocity_, ahead_.gas_velocity);
+  std::swap(cell_velocity_, ahead_.cell_velocity);
+  std::swap(sources_, ahead_.sources);
+  std::swap(balance_, ahead_.balance);
+  for (int k = 0; k < 2; ++k) p.external_force[k].swap(ahead_.force[k]);
+  p.external_heat_rate.swap(ahead_.heat);
+}
+
+void CoupledSolver::begin_exchange_ahead() {
+  dem::ParticleStore2& p = dem_->particles();
+  ahead_.valid = false;
+  swap_exchange_results();  // the live names now hold the ahead's storage
+  try {
+    for (int k = 0; k < 2; ++k) p.external_force[k].resize(p.size());
+    p.external_heat_rate.resize(p.size());
+    ahead_.inputs = prepare_exchange();
+    exchange_begin(ahead_.inputs, p, sources_);
+  } catch (...) {
+    swap_exchange_results();  // the step's own results back, as they were
+    throw;
+  }
+  // What it reads, to tell at the next step whether it is still the exchange of that state.
+  for (int k = 0; k < 2; ++k) ahead_.particle_velocity[k] = p.v[k];
+  ahead_.particle_temperature = p.temperature;
+  ahead_.particle_radius = p.radius;
+  ahead_.flow_velocity = flow_->velocity();
+  ahead_.flow_mass_flux = flow_->mass_flux();
+  ahead_.flow_void_fraction = flow_->void_fraction();
+  ahead_.gas_temperature = exchange_gas_temperature();
+  ahead_.blocks = (p.size() + kExchangeBlock - 1) / kExchangeBlock;
+  ahead_.queue->failure = nullptr;
+  ahead_.queue->done.store(0, std::memory_order_relaxed);
+  ahead_.queue->next.store(0, std::memory_order_release);
+}
+
+void CoupledSolver::exchange_ahead_work() {
+  dem::ParticleStore2& p = dem_->particles();
+  for (;;) {
+    const std::size_t b = ahead_.queue->next.fetch_add(1, std::memory_order_acq_rel);
+    if (b >= ahead_.blocks) return;
+    try {
+      exchange_particles(ahead_.inputs, b * kExchangeBlock,
+                         std::min(p.size(), (b + 1) * kExchangeBlock), p, sources_);
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(ahead_.queue->failure_mutex);
+      if (!ahead_.queue->failure) ahead_.queue->failure = std::current_exception();
+    }
+    ahead_.queue->done.fetch_add(1, std::memory_order_acq_rel);
+  }
+}
+
+void CoupledSolver::finish_exchange_ahead() {
+  while (ahead_.queue->done.load(std::memory_order_acquire) < ahead_.blocks)
+    std::this_thread::yield();
+  if (ahead_.queue->failure) {
+    swap_exchange_results();
+    std::rethrow_exception(ahead_.queue->failure);
+  }
+  finish_exchange(ahead_.inputs);
+  swap_exchange_results();  // the step's own results back under the live names
+  ahead_.valid = true;
+}
+
+bool CoupledSolver::exchange_ahead_is_current() const {
+  if (!ahead_.valid || !void_fraction_is_current()) return false;
+  const dem::ParticleStore2& p = dem_->particles();
+  return same_bits(p.v[0], ahead_.particle_velocity[0]) &&
+         same_bits(p.v[1], ahead_.particle_velocity[1]) &&
+         same_bits(p.temperature, ahead_.particle_temperature) &&
+         same_bits(p.radius, ahead_.particle_radius) &&
+         same_bits(flow_->velocity(), ahead_.flow_velocity) &&
+         same_bits(flow_->mass_flux(), ahead_.flow_mass_flux) &&
+         same_bits(flow_->void_fraction(), ahead_.flow_void_fraction) &&
+         same_bits(exchange_gas_temperature(), ahead_.gas_temperature);
+}
+
+void CoupledSolver::take_exchange_ahead() {
+  swap_exchange_results();
+  ahead_.valid = false;
+  flow_->void_fraction() = void_fraction_.void_fraction();  // as exchange_with_particles
 }
 
 // With smoothing the particles see the gas temperature smoothed with the same kernel, the one
@@ -328,12 +448,20 @@ struct SetOnExit {
 void CoupledSolver::step() {
   const Stopwatch step_clock;
   Stopwatch clock;
-  // Step 1 is done at the end of the previous step, beside the gas (below); again here only if
-  // the particles have moved since (a first step, or particles placed by the caller).
+  // Steps 1 and 2 are done at the end of the previous step, beside the gas (below); again here
+  // only if what they read has changed since (a first step, a resumed one, particles placed by
+  // the caller).
+  const bool exchange_ahead = exchange_ahead_is_current();
   if (!void_fraction_is_current()) compute_void_fraction();
   seconds_.locate_and_void_fraction += clock.seconds();
   clock.restart();
-  exchange_with_particles();
+  if (exchange_ahead) {
+    take_exchange_ahead();
+    ++seconds_.exchanges_ahead;
+  } else {
+    ahead_.valid = false;
+    exchange_with_particles();
+  }
   seconds_.exchange += clock.seconds();
   clock.restart();
   const int threads = omp_get_max_threads();
@@ -368,13 +496,14 @@ void CoupledSolver::step() {
     // An exception may not leave a parallel region: it is carried out and rethrown.
     std::exception_ptr dem_failure, gas_failure, energy_failure;
     std::atomic<bool> gas_done{false}, void_fraction_open{false}, energy_taken{false};
+    std::atomic<bool> exchange_open{false};  // the next step's exchange under way, ahead
     // The gas's progress, for the DEM's thread to wait on: 0 before its energy equation may
     // start, 1 after, 2 when the gas's part is over (however it ended).
     std::atomic<int> gas_stage{0};
     int dem_steps_done = 0;
     bool void_fraction_done = false;
     double dem_seconds = 0, void_fraction_seconds = 0, sources_seconds = 0, gas_seconds = 0;
-    double energy_seconds = 0;
+    double energy_seconds = 0, ahead_seconds = 0;
     bool energy_beside = false;  // done on the DEM's thread, beside the k-epsilon
     const int levels = omp_get_max_active_levels();
     omp_set_max_active_levels(threads > 2 ? 2 : 1);
@@ -429,6 +558,19 @@ void CoupledSolver::step() {
             // "Cost").
             gas_stage.wait(0, std::memory_order_acquire);
             if (gas_stage.load(std::memory_order_acquire) == 1) energy_beside = energy_if_untaken();
+            // The gas's thread still on its k-epsilon: the next step's exchange now, which
+            // reads the particles' new state, the flow and the gas temperature, not the
+            // k-epsilon (begin_exchange_ahead); the gas's thread takes blocks of it when done.
+            if (energy_beside && void_fraction_done &&
+                gas_stage.load(std::memory_order_acquire) == 1) {
+              const Stopwatch ahead_clock;
+              begin_exchange_ahead();
+              exchange_open.store(true, std::memory_order_release);
+#pragma omp parallel
+              exchange_ahead_work();
+              finish_exchange_ahead();
+              ahead_seconds = ahead_clock.seconds();
+            }
             for (int stage = gas_stage.load(std::memory_order_acquire); stage != 2;
                  stage = gas_stage.load(std::memory_order_acquire)) {
               gas_stage.wait(stage, std::memory_order_acquire);
@@ -453,8 +595,10 @@ void CoupledSolver::step() {
               gas_seconds = gas_clock.seconds();
               energy_if_untaken();
             }
-            // The DEM's sub-steps were done first and step 1 is under way: take blocks of it.
+            // The DEM's sub-steps were done first and step 1 is under way: take blocks of it,
+            // and of the next step's exchange when that is under way too.
             if (void_fraction_open.load(std::memory_order_acquire)) void_fraction_.share_work();
+            if (exchange_open.load(std::memory_order_acquire)) exchange_ahead_work();
           },
           gas_failure);
     }
@@ -471,6 +615,7 @@ void CoupledSolver::step() {
     seconds_.dem += dem_seconds;
     seconds_.locate_and_void_fraction += void_fraction_seconds;
     seconds_.gas_sources += sources_seconds;
+    seconds_.exchange += ahead_seconds;
     seconds_.gas += gas_seconds + energy_seconds;
     if (energy_beside) seconds_.energy_beside_turbulence += energy_seconds;
   }
@@ -504,6 +649,7 @@ GasState CoupledSolver::gas_state() const {
 }
 
 void CoupledSolver::restore_gas_state(const GasState& s) {
+  ahead_.valid = false;
   const auto nc = static_cast<std::size_t>(mesh_->n_cells());
   const auto nf = static_cast<std::size_t>(mesh_->n_faces());
   const auto check = [](const std::vector<double>& v, std::size_t n, const char* what) {

@@ -22,7 +22,11 @@
 // only the particles' loads. The energy equation takes its diffusivity from the turbulence of
 // the step's start (as the momentum equation its mu_eff) and so is independent of the last
 // k-epsilon correction: when the DEM's thread is free first it solves the energy equation
-// beside the gas's k-epsilon.
+// beside the gas's k-epsilon, and then step 2 of the next gas step, which reads the particles'
+// new state, the flow and the gas temperature but not the k-epsilon; the gas's thread takes
+// blocks of it when its k-epsilon is done. The next step() takes that exchange up only if
+// nothing it read has changed since, bit for bit (else it exchanges anew), and until then the
+// solver shows the step's own exchange (its loads, sources and balance).
 // The reaction of step 2 enters the gas semi-implicitly (explicit part plus beta u^(n+1)), so
 // stiff drag in a dense bed stays stable at the paper's step.
 // The gas velocity the particles see is the cell's superficial velocity reconstructed from the
@@ -39,7 +43,10 @@
 
 #include <array>
 #include <atomic>
+#include <cstdint>
+#include <exception>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -104,7 +111,9 @@ struct ExchangeBalance {
 // the sum of the parts; on one thread the parts add up.
 struct PhaseSeconds {
   double locate_and_void_fraction = 0;
-  double exchange = 0;     // step 2 up to the particles' loads, before the DEM and the gas
+  // step 2 up to the particles' loads, before the DEM and the gas (when done ahead, at the end
+  // of the step before, its own time there beside the gas)
+  double exchange = 0;
   double gas_sources = 0;  // step 2's gas side (finish_gas_sources), beside the DEM
   double dem = 0;
   double gas = 0;
@@ -113,6 +122,9 @@ struct PhaseSeconds {
   // Of `gas`: the energy equation's own time when the DEM's thread took it, beside the gas's
   // k-epsilon.
   double energy_beside_turbulence = 0;
+  // Gas steps whose exchange (step 2) was done ahead, at the end of the step before, beside the
+  // gas's k-epsilon (CoupledSolver::step), and taken up.
+  std::int64_t exchanges_ahead = 0;
 };
 
 // The gas fields a checkpoint holds: with them a resumed run is bit-identical.
@@ -169,6 +181,24 @@ class CoupledSolver {
   void reconstruct_gas_velocity();
   // Step 2 up to the particles' loads and the cells' raw sources (and the particles' totals).
   void exchange_with_particles();
+  // Step 2's parts: the gas as the particles see it now (the inputs of exchange.hpp), and after
+  // the particles' loads the share-out to the cells and the particles' totals.
+  [[nodiscard]] ExchangeInputs prepare_exchange();
+  void finish_exchange(const ExchangeInputs& in);
+  [[nodiscard]] const std::vector<double>& exchange_gas_temperature() const;
+  // Step 2 of the next gas step done ahead, on the DEM's thread once it has solved the energy
+  // equation while the gas's thread is still on the k-epsilon (which the exchange does not
+  // read), the gas's thread taking blocks of particles when it is done: begin, work (either
+  // thread), finish (the thread that began). Its results are kept apart (ahead_) until the next
+  // step() takes them, so that between the steps the solver shows this step's exchange; the
+  // next step() takes them only if nothing the exchange read has changed since, bit for bit
+  // (else it exchanges anew), so the run is the same as without it.
+  void begin_exchange_ahead();
+  void exchange_ahead_work();
+  void finish_exchange_ahead();
+  [[nodiscard]] bool exchange_ahead_is_current() const;
+  void take_exchange_ahead();
+  void swap_exchange_results();  // the exchange's results and ahead_'s
   // The gas temperature the particles see, smoothed (when the void fraction is), after every
   // change of the gas temperature.
   void smooth_gas_temperature();
@@ -220,6 +250,29 @@ class CoupledSolver {
   GasSlopes slopes_;
   std::vector<double> feature_heat_;
   std::vector<double> located_x_, located_y_;  // the particle centres void_fraction_ is of
+  // The exchange done ahead (begin_exchange_ahead): its results, what it read, its blocks.
+  struct ExchangeAhead {
+    bool valid = false;
+    ExchangeInputs inputs;
+    std::vector<Vec2> gas_velocity, cell_velocity;
+    ExchangeSources sources;
+    ExchangeBalance balance;
+    std::array<std::vector<double>, 2> force;
+    std::vector<double> heat;
+    std::array<std::vector<double>, 2> particle_velocity;
+    std::vector<double> particle_temperature, particle_radius;
+    std::vector<Vec3> flow_velocity;
+    std::vector<double> flow_mass_flux, flow_void_fraction, gas_temperature;
+    std::size_t blocks = 0;
+    // The blocks' hand-out, apart so that the solver stays movable.
+    struct Queue {
+      std::atomic<std::size_t> next{0}, done{0};
+      std::exception_ptr failure;
+      std::mutex failure_mutex;
+    };
+    std::unique_ptr<Queue> queue = std::make_unique<Queue>();
+  };
+  ExchangeAhead ahead_;
   PhaseSeconds seconds_;
 };
 

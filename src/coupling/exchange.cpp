@@ -1,5 +1,7 @@
 #include "coupling/exchange.hpp"
 
+#include <omp.h>
+
 #include <cmath>
 #include <numbers>
 
@@ -58,33 +60,37 @@ void GasSlopes::fit(const mesh::Mesh& mesh, const cfd::LeastSquaresGradient& gra
   slope_temperature.fit(mesh, gradients, gas_temperature);
 }
 
-void exchange(const mesh::Mesh& mesh, const CellShares& shares, const ExchangeModels& models,
-              const GasProperties& gas, const Vec2& gravity, double depth,
-              const std::vector<Vec2>& gas_velocity, const std::vector<double>& gas_temperature,
-              const std::vector<double>& void_fraction, const std::vector<Vec2>& cell_velocity,
-              dem::ParticleStore2& p, ExchangeSources& sources, const GasSlopes* slopes) {
-  if (shares.offsets.size() != p.size() + 1) {
+void exchange_begin(const ExchangeInputs& in, const dem::ParticleStore2& p,
+                    ExchangeSources& sources) {
+  if (in.shares->offsets.size() != p.size() + 1) {
     throw Error(
         "exchange: the cell shares are not of these particles (compute the void fraction "
         "first)");
   }
-  const auto n_cells = static_cast<std::size_t>(mesh.n_cells());
+  const auto n_cells = static_cast<std::size_t>(in.mesh->n_cells());
   sources.momentum_explicit.assign(n_cells, {});
   sources.momentum_implicit.assign(n_cells, 0.0);
   sources.heat.assign(n_cells, 0.0);
   sources.heat_conductance.assign(n_cells, 0.0);
-  const double prandtl = gas.viscosity * gas.heat_capacity / gas.conductivity;
-  const auto n = static_cast<std::ptrdiff_t>(p.size());
   sources.particle_explicit.resize(p.size());
   sources.particle_beta.resize(p.size());
-  sources.share_gas_temperature.resize(shares.cells.size());
+  sources.share_gas_temperature.resize(in.shares->cells.size());
   sources.particle_conductance.resize(p.size());
-  // Each particle's loads in parallel; the reactions are then shared out to the cells in
-  // particle order, so the sums are the same on any number of threads.
-#pragma omp parallel for schedule(static) if (n >= 2048)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    const std::uint32_t begin = shares.offsets[i], end = shares.offsets[i + 1];
-    if (begin == end) {  // outside the gas: no exchange
+}
+
+void exchange_particles(const ExchangeInputs& in, std::size_t begin, std::size_t end,
+                        dem::ParticleStore2& p, ExchangeSources& sources) {
+  const mesh::Mesh& mesh = *in.mesh;
+  const CellShares& shares = *in.shares;
+  const GasProperties& gas = in.gas;
+  const GasSlopes* slopes = in.slopes;
+  const std::vector<Vec2>& gas_velocity = *in.gas_velocity;
+  const std::vector<double>& gas_temperature = *in.gas_temperature;
+  const std::vector<double>& void_fraction = *in.void_fraction;
+  const double prandtl = gas.viscosity * gas.heat_capacity / gas.conductivity;
+  for (std::size_t i = begin; i < end; ++i) {
+    const std::uint32_t first = shares.offsets[i], last = shares.offsets[i + 1];
+    if (first == last) {  // outside the gas: no exchange
       p.external_force[0][i] = p.external_force[1][i] = p.external_heat_rate[i] = 0;
       sources.particle_explicit[i] = {};
       sources.particle_beta[i] = sources.particle_conductance[i] = 0;
@@ -94,8 +100,8 @@ void exchange(const mesh::Mesh& mesh, const CellShares& shares, const ExchangeMo
     Vec2 u{};
     double alpha = 0, t_gas = 0;
     if (slopes) {
-      const Vec2 x = p.position(static_cast<std::size_t>(i));
-      for (std::uint32_t k = begin; k < end; ++k) {
+      const Vec2 x = p.position(i);
+      for (std::uint32_t k = first; k < last; ++k) {
         const auto c = static_cast<std::size_t>(shares.cells[k]);
         const double w = shares.weights[k];
         u += w * Vec2{{slopes->slope_ux.at(mesh, slopes->ux, c, x),
@@ -106,7 +112,7 @@ void exchange(const mesh::Mesh& mesh, const CellShares& shares, const ExchangeMo
         t_gas += w * t_at;
       }
     } else {
-      for (std::uint32_t k = begin; k < end; ++k) {
+      for (std::uint32_t k = first; k < last; ++k) {
         const auto c = static_cast<std::size_t>(shares.cells[k]);
         const double w = shares.weights[k];
         u += w * gas_velocity[c];
@@ -118,21 +124,29 @@ void exchange(const mesh::Mesh& mesh, const CellShares& shares, const ExchangeMo
     const double d = 2 * p.radius[i];
     const Vec2 slip = u - p.velocity(i);
     const double speed = norm(slip);
-    const Vec2 drag = models.drag->force(slip, alpha, d, gas.density, gas.viscosity);
+    const Vec2 drag = in.models.drag->force(slip, alpha, d, gas.density, gas.viscosity);
     const double beta = speed > 0 ? norm(drag) / speed : 0.0;
     // Eq. 29: buoyancy, against gravity.
-    const Vec2 buoyancy = (-std::numbers::pi / 6 * d * d * d * gas.density) * gravity;
+    const Vec2 buoyancy = (-std::numbers::pi / 6 * d * d * d * gas.density) * in.gravity;
     p.external_force[0][i] = drag[0] + buoyancy[0];
     p.external_force[1][i] = drag[1] + buoyancy[1];
     const double re = gas.density * d * alpha * speed / gas.viscosity;  // Eq. 28
     const double conductance =
-        RanzMarshall::conductance(models.nusselt->nusselt(re, prandtl), d, gas.conductivity);
+        RanzMarshall::conductance(in.models.nusselt->nusselt(re, prandtl), d, gas.conductivity);
     const double q = conductance * (t_gas - p.temperature[i]);  // Eq. 31
     p.external_heat_rate[i] = q;
     sources.particle_explicit[i] = beta * (p.velocity(i) - u) - buoyancy;
     sources.particle_beta[i] = beta;
     sources.particle_conductance[i] = conductance;
   }
+}
+
+void exchange_share_out(const ExchangeInputs& in, const dem::ParticleStore2& p,
+                        ExchangeSources& sources) {
+  const mesh::Mesh& mesh = *in.mesh;
+  const CellShares& shares = *in.shares;
+  const std::vector<Vec2>& cell_velocity = *in.cell_velocity;
+  const double depth = in.depth;
   // Eqs. 30, 33: the reactions, per unit cell volume V = area x d_p (Eq. 20), shared out.
   for (std::size_t i = 0; i < p.size(); ++i) {
     for (std::uint32_t k = shares.offsets[i]; k < shares.offsets[i + 1]; ++k) {
@@ -146,6 +160,32 @@ void exchange(const mesh::Mesh& mesh, const CellShares& shares, const ExchangeMo
       sources.heat[c] -= g * (sources.share_gas_temperature[k] - p.temperature[i]);
       sources.heat_conductance[c] += g;
     }
+  }
+}
+
+void exchange(const mesh::Mesh& mesh, const CellShares& shares, const ExchangeModels& models,
+              const GasProperties& gas, const Vec2& gravity, double depth,
+              const std::vector<Vec2>& gas_velocity, const std::vector<double>& gas_temperature,
+              const std::vector<double>& void_fraction, const std::vector<Vec2>& cell_velocity,
+              dem::ParticleStore2& p, ExchangeSources& sources, const GasSlopes* slopes) {
+  const ExchangeInputs in{&mesh,          &shares,        models,        gas,
+                          gravity,        depth,          &gas_velocity, &gas_temperature,
+                          &void_fraction, &cell_velocity, slopes};
+  exchange_begin(in, p, sources);
+  // Each particle's loads in parallel; the reactions are then shared out to the cells in
+  // particle order, so the sums are the same on any number of threads.
+  exchange_all_particles(in, p, sources);
+  exchange_share_out(in, p, sources);
+}
+
+void exchange_all_particles(const ExchangeInputs& in, dem::ParticleStore2& p,
+                            ExchangeSources& sources) {
+  const std::size_t n = p.size();
+#pragma omp parallel if (n >= 2048)
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const auto threads = static_cast<std::size_t>(omp_get_num_threads());
+    exchange_particles(in, n * t / threads, n * (t + 1) / threads, p, sources);
   }
 }
 

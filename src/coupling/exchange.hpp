@@ -90,6 +90,37 @@ struct ExchangeModels {
   const NusseltModel* nusselt = &nusselt_models[0];
 };
 
+// What the exchange reads besides the particles (the arguments of exchange() below).
+struct ExchangeInputs {
+  const mesh::Mesh* mesh = nullptr;
+  const CellShares* shares = nullptr;
+  ExchangeModels models;
+  GasProperties gas;
+  Vec2 gravity{};
+  double depth = 0;
+  const std::vector<Vec2>* gas_velocity = nullptr;
+  const std::vector<double>* gas_temperature = nullptr;
+  const std::vector<double>* void_fraction = nullptr;
+  const std::vector<Vec2>* cell_velocity = nullptr;
+  const GasSlopes* slopes = nullptr;
+};
+
+// exchange() in three parts, for a caller that shares the particles out between threads
+// itself: exchange_begin (checks, sizes and zeroes), exchange_particles for ranges of particles
+// (disjoint ranges at once on any threads: each particle's loads depend on it alone), then
+// exchange_share_out (the reactions into the cells, in particle order). The same results as
+// exchange(), however the ranges fall.
+void exchange_begin(const ExchangeInputs& in, const dem::ParticleStore2& particles,
+                    ExchangeSources& sources);
+void exchange_particles(const ExchangeInputs& in, std::size_t begin, std::size_t end,
+                        dem::ParticleStore2& particles, ExchangeSources& sources);
+void exchange_share_out(const ExchangeInputs& in, const dem::ParticleStore2& particles,
+                        ExchangeSources& sources);
+// exchange_particles for all the particles, in ranges over the threads of a parallel region
+// (from 2,048 particles on).
+void exchange_all_particles(const ExchangeInputs& in, dem::ParticleStore2& particles,
+                            ExchangeSources& sources);
+
 // Sets every particle's external_force (drag + buoyancy) and external_heat_rate (Eq. 31), and
 // fills `sources` per cell. gas_velocity (the one particles see), gas_temperature,
 // void_fraction and cell_velocity (u^n, the momentum equation's unknown now) are cell fields;

@@ -375,12 +375,14 @@ TEST(CoupledFluidization, PressureDropRisesThenLevelsAtTheBedWeight) {
 // fraction and the reactions are spread by diffusion over it (coupling/smoothing.hpp).
 struct HotWallBox {
   static constexpr double kWidth = 0.02, kHeight = 0.04, kHot = 373, kCold = 273, kU = 0.5;
-  mesh::Mesh mesh = mesh::make_rectangle_mesh(8, 16, kWidth, kHeight);
+  mesh::Mesh mesh;
   std::unique_ptr<dem::DemSolver> dem;
   std::unique_ptr<CoupledSolver> solver;
 
+  // columns: the mesh's cells across (twice as many up).
   explicit HotWallBox(double smoothing_width = 0,
-                      const std::string& energy_convection = "linear_upwind") {
+                      const std::string& energy_convection = "linear_upwind", int columns = 8)
+      : mesh(mesh::make_rectangle_mesh(columns, 2 * columns, kWidth, kHeight)) {
     std::vector<dem::WallProperties> walls;
     for (const std::string& name : mesh.patch_names()) {
       dem::WallProperties w{name};
@@ -616,6 +618,60 @@ TEST(CoupledThreads, SameBitsOnOneTwoAndThreeThreads) {
     EXPECT_EQ(particle_differences, 0U) << threads << " threads";
     EXPECT_EQ(gas_differences, 0U) << threads << " threads";
   }
+}
+
+// On two threads the next step's exchange is done ahead, beside the gas's k-epsilon, and taken
+// up only if nothing it read has changed (CoupledSolver::step). Changed between steps here, in
+// turn every third step, a particle's velocity and temperature and a cell's gas velocity: the
+// runs on 1 and 2 threads still give the same bits (a stale exchange taken up would give the
+// changed particle the loads of its old state), and on 2 threads exchanges were done ahead and
+// taken up (some 15-25 of the 60 steps on a 2-core machine: the gas of 2,048 cells is the
+// longer part, but only just).
+TEST(CoupledThreads, AnExchangeDoneAheadGivesWayToAChangeBetweenSteps) {
+  const auto run = [](int threads, std::int64_t& ahead) {
+    const int saved = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    HotWallBox box(5e-3, "linear_upwind", 32);  // a gas step long against the DEM's
+    CoupledSolver& s = *box.solver;
+    const std::size_t moving = s.dem().particles().size() - 1;
+    for (int k = 0; k < 60; ++k) {
+      // Every third step from the tenth one, one of the three changes.
+      if (k >= 10 && k % 3 == 0) {
+        switch (k / 3 % 3) {
+          case 0:
+            s.dem().particles().v[0][moving] += 0.05;
+            break;
+          case 1:
+            s.dem().particles().temperature[moving] += 10.0;
+            break;
+          default:
+            s.flow().velocity()[5][0] += 0.1;
+            break;
+        }
+      }
+      s.step();
+    }
+    omp_set_num_threads(saved);
+    ahead = s.seconds().exchanges_ahead;
+    std::vector<double> state;
+    const auto& p = s.dem().particles();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      state.insert(state.end(), {p.x[0][i], p.x[1][i], p.v[0][i], p.v[1][i], p.temperature[i]});
+    }
+    for (const Vec3& u : s.flow().velocity()) state.insert(state.end(), {u[0], u[1]});
+    state.insert(state.end(), s.gas_temperature().begin(), s.gas_temperature().end());
+    return state;
+  };
+  std::int64_t ahead_one = 0, ahead_two = 0;
+  const std::vector<double> one = run(1, ahead_one), two = run(2, ahead_two);
+  std::cout << "exchanges done ahead and taken up: " << ahead_one << " on 1 thread, " << ahead_two
+            << " of 60 on 2\n";
+  EXPECT_EQ(ahead_one, 0);
+  EXPECT_GT(ahead_two, 0);
+  ASSERT_EQ(one.size(), two.size());
+  std::size_t differences = 0;
+  for (std::size_t k = 0; k < one.size(); ++k) differences += one[k] != two[k] ? 1 : 0;
+  EXPECT_EQ(differences, 0U);
 }
 
 // The box above holds too few particles for the threaded paths (the DEM's loops and the void
