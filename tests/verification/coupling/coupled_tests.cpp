@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <numbers>
@@ -379,9 +380,10 @@ struct HotWallBox {
   std::unique_ptr<dem::DemSolver> dem;
   std::unique_ptr<CoupledSolver> solver;
 
-  // columns: the mesh's cells across (twice as many up).
+  // columns: the mesh's cells across (twice as many up); adjust_gas: changes to the gas.
   explicit HotWallBox(double smoothing_width = 0,
-                      const std::string& energy_convection = "linear_upwind", int columns = 8)
+                      const std::string& energy_convection = "linear_upwind", int columns = 8,
+                      const std::function<void(GasPhase&)>& adjust_gas = {})
       : mesh(mesh::make_rectangle_mesh(columns, 2 * columns, kWidth, kHeight)) {
     std::vector<dem::WallProperties> walls;
     for (const std::string& name : mesh.patch_names()) {
@@ -415,6 +417,7 @@ struct HotWallBox {
                              {"left", "wall", 0, kHot}},
                             kCold);
     gas.energy_settings.convection = energy_convection;
+    if (adjust_gas) adjust_gas(gas);
     CouplingSettings settings = coupling_settings(gravity);
     settings.void_fraction.smoothing_width = smoothing_width;
     solver = std::make_unique<CoupledSolver>(mesh, *dem, gas, settings);
@@ -625,13 +628,18 @@ TEST(CoupledThreads, SameBitsOnOneTwoAndThreeThreads) {
 // turn every third step, a particle's velocity and temperature and a cell's gas velocity: the
 // runs on 1 and 2 threads still give the same bits (a stale exchange taken up would give the
 // changed particle the loads of its old state), and on 2 threads exchanges were done ahead and
-// taken up (some 15-25 of the 60 steps on a 2-core machine: the gas of 2,048 cells is the
-// longer part, but only just).
+// taken up (43 of the 60 steps on a quiet 2-core machine: all but those after a change); 3
+// threads (the DEM on a nested team of two) give the same bits.
 TEST(CoupledThreads, AnExchangeDoneAheadGivesWayToAChangeBetweenSteps) {
   const auto run = [](int threads, std::int64_t& ahead) {
     const int saved = omp_get_max_threads();
     omp_set_num_threads(threads);
-    HotWallBox box(5e-3, "linear_upwind", 32);  // a gas step long against the DEM's
+    // A gas of 2,048 cells with k-epsilon: the gas's part the longer, its k-epsilon longer
+    // than the energy equation beside it (solved to the cases' tolerance, as in the paper's).
+    HotWallBox box(5e-3, "linear_upwind", 32, [](GasPhase& gas) {
+      gas.turbulence = "k_epsilon";
+      gas.energy_settings.solver = {"bicgstab_dilu", 1e-8, 1000};
+    });
     CoupledSolver& s = *box.solver;
     const std::size_t moving = s.dem().particles().size() - 1;
     for (int k = 0; k < 60; ++k) {
@@ -662,16 +670,19 @@ TEST(CoupledThreads, AnExchangeDoneAheadGivesWayToAChangeBetweenSteps) {
     state.insert(state.end(), s.gas_temperature().begin(), s.gas_temperature().end());
     return state;
   };
-  std::int64_t ahead_one = 0, ahead_two = 0;
-  const std::vector<double> one = run(1, ahead_one), two = run(2, ahead_two);
+  std::int64_t ahead_one = 0, ahead_two = 0, ahead_three = 0;
+  const std::vector<double> one = run(1, ahead_one), two = run(2, ahead_two),
+                            three = run(3, ahead_three);  // three: the DEM's nested team
   std::cout << "exchanges done ahead and taken up: " << ahead_one << " on 1 thread, " << ahead_two
-            << " of 60 on 2\n";
+            << " of 60 on 2, " << ahead_three << " on 3\n";
   EXPECT_EQ(ahead_one, 0);
   EXPECT_GT(ahead_two, 0);
-  ASSERT_EQ(one.size(), two.size());
-  std::size_t differences = 0;
-  for (std::size_t k = 0; k < one.size(); ++k) differences += one[k] != two[k] ? 1 : 0;
-  EXPECT_EQ(differences, 0U);
+  for (const std::vector<double>* many : {&two, &three}) {
+    ASSERT_EQ(one.size(), many->size());
+    std::size_t differences = 0;
+    for (std::size_t k = 0; k < one.size(); ++k) differences += one[k] != (*many)[k] ? 1 : 0;
+    EXPECT_EQ(differences, 0U) << (many == &two ? 2 : 3) << " threads";
+  }
 }
 
 // The box above holds too few particles for the threaded paths (the DEM's loops and the void
