@@ -141,8 +141,12 @@ void exchange_particles(const ExchangeInputs& in, std::size_t begin, std::size_t
   }
 }
 
-void exchange_share_out(const ExchangeInputs& in, const dem::ParticleStore2& p,
-                        ExchangeSources& sources) {
+namespace {
+
+// The share-out's momentum part, its heat part, or both: each cell field is summed in particle
+// order either way, so the parts may run on two threads at once with the same bits.
+template <bool Momentum, bool Heat>
+void share_out(const ExchangeInputs& in, const dem::ParticleStore2& p, ExchangeSources& sources) {
   const mesh::Mesh& mesh = *in.mesh;
   const CellShares& shares = *in.shares;
   const std::vector<Vec2>& cell_velocity = *in.cell_velocity;
@@ -152,14 +156,35 @@ void exchange_share_out(const ExchangeInputs& in, const dem::ParticleStore2& p,
     for (std::uint32_t k = shares.offsets[i]; k < shares.offsets[i + 1]; ++k) {
       const auto c = static_cast<std::size_t>(shares.cells[k]);
       const double w = shares.weights[k] / (mesh.cell_volumes[c] * depth);
-      sources.momentum_explicit[c] +=
-          w * (sources.particle_explicit[i] + sources.particle_beta[i] * cell_velocity[c]);
-      sources.momentum_implicit[c] += w * sources.particle_beta[i];
-      // The gas of cell c at the particle: the cell's value, or its linear view there.
-      const double g = w * sources.particle_conductance[i];
-      sources.heat[c] -= g * (sources.share_gas_temperature[k] - p.temperature[i]);
-      sources.heat_conductance[c] += g;
+      if constexpr (Momentum) {
+        sources.momentum_explicit[c] +=
+            w * (sources.particle_explicit[i] + sources.particle_beta[i] * cell_velocity[c]);
+        sources.momentum_implicit[c] += w * sources.particle_beta[i];
+      }
+      if constexpr (Heat) {
+        // The gas of cell c at the particle: the cell's value, or its linear view there.
+        const double g = w * sources.particle_conductance[i];
+        sources.heat[c] -= g * (sources.share_gas_temperature[k] - p.temperature[i]);
+        sources.heat_conductance[c] += g;
+      }
     }
+  }
+}
+
+}  // namespace
+
+void exchange_share_out(const ExchangeInputs& in, const dem::ParticleStore2& p,
+                        ExchangeSources& sources) {
+  if (p.size() < 2048 || omp_get_max_threads() < 2) {
+    share_out<true, true>(in, p, sources);
+    return;
+  }
+#pragma omp parallel sections num_threads(2)
+  {
+#pragma omp section
+    share_out<true, false>(in, p, sources);
+#pragma omp section
+    share_out<false, true>(in, p, sources);
   }
 }
 

@@ -114,6 +114,7 @@ void exchange_begin(const ExchangeInputs& in, const dem::ParticleStore2& particl
                     ExchangeSources& sources);
 void exchange_particles(const ExchangeInputs& in, std::size_t begin, std::size_t end,
                         dem::ParticleStore2& particles, ExchangeSources& sources);
+// (On two threads, from 2,048 particles on, its momentum and heat parts side by side.)
 void exchange_share_out(const ExchangeInputs& in, const dem::ParticleStore2& particles,
                         ExchangeSources& sources);
 // exchange_particles for all the particles, in ranges over the threads of a parallel region
