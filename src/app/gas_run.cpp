@@ -233,10 +233,10 @@ std::string GasRun::summary_json() const {
       "\"tube_statistics_and_gas_output\": {:.6g}}},\n"
       "  \"last_exchange\": {{\"force_on_particles\": [{:.9g}, {:.9g}], \"force_on_gas\": "
       "[{:.9g}, {:.9g}], \"heat_to_particles\": {:.9g}, \"heat_to_gas\": {:.9g}}}",
-      solver_.time_step(), setup_.mesh.n_cells(), s.exchanges_ahead, s.dem, s.locate_and_void_fraction, s.exchange,
-      s.gas_sources, s.gas, s.energy_beside_turbulence, s.dem_and_gas, s.step, output_seconds_,
-      b.force_on_particles[0], b.force_on_particles[1], b.force_on_gas[0], b.force_on_gas[1],
-      b.heat_to_particles, b.heat_to_gas);
+      solver_.time_step(), setup_.mesh.n_cells(), s.exchanges_ahead, s.dem,
+      s.locate_and_void_fraction, s.exchange, s.gas_sources, s.gas, s.energy_beside_turbulence,
+      s.dem_and_gas, s.step, output_seconds_, b.force_on_particles[0], b.force_on_particles[1],
+      b.force_on_gas[0], b.force_on_gas[1], b.heat_to_particles, b.heat_to_gas);
   if (tube_) {
     const coupling::TubeSample m = tube_->mean();
     const auto& t = *setup_.config.tube;
