@@ -15,11 +15,16 @@
 #pragma once
 
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "core/vec.hpp"
+
+namespace ember::mesh {
+struct Mesh;
+}
 
 namespace ember::cfd {
 
@@ -31,10 +36,22 @@ struct FaceStencil {
   Vec3 to_face{};  // x_f - x_U
 };
 
+// One field of a deferred correction: its values and gradient in, its per-face source out.
+struct ConvectedField {
+  std::span<const double> phi;
+  std::span<const Vec3> grad;  // empty when the scheme needs none
+  std::span<double> source;    // per face; the internal faces' entries are written
+};
+
 class ConvectionScheme {
  public:
   virtual ~ConvectionScheme() = default;
   [[nodiscard]] virtual double face_value(const FaceStencil& s) const = 0;
+  // For every internal face f and every field, source[f] = -F_f (phi_f - phi_U): the deferred
+  // correction (Ferziger & Peric Eq. 5.62) with phi_f = face_value(), which the loop inlines
+  // (one loop per scheme, SchemeFaceLoop in convection_scheme.cpp).
+  virtual void deferred_corrections(const mesh::Mesh& m, std::span<const double> mass_flux,
+                                    std::span<const ConvectedField> fields) const = 0;
   // Upwind needs no correction pass.
   [[nodiscard]] virtual bool is_upwind() const { return false; }
   [[nodiscard]] virtual bool needs_gradient() const { return false; }

@@ -1,9 +1,10 @@
 #include "cfd/discretisation.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstddef>
+#include <stdexcept>
 #include <vector>
-
-#include "cfd/face_gather.hpp"
 
 namespace ember::cfd {
 namespace {
@@ -39,7 +40,8 @@ struct Decomposition {
 
 // Per-face contributions of one assembly, gathered into the cells afterwards (face_gather.hpp):
 // the owner's and the neighbour's diagonal parts and the source, which goes to the owner with
-// its sign and to the neighbour with the opposite one. Kept per thread, reused between calls.
+// its sign and to the neighbour with the opposite one. Kept per thread and field, reused
+// between calls.
 struct FaceParts {
   std::vector<double> diag_owner, diag_neighbour, source;
   void resize(const mesh::Mesh& m) {
@@ -49,46 +51,103 @@ struct FaceParts {
   }
 };
 
-FaceParts& face_parts(const mesh::Mesh& m) {
-  thread_local FaceParts parts;
-  parts.resize(m);
+std::array<FaceParts, kMaxFieldsPerTerm>& face_parts(const mesh::Mesh& m, std::size_t fields) {
+  if (fields == 0 || fields > kMaxFieldsPerTerm) {
+    throw std::invalid_argument("cfd: a term takes 1 to 3 fields");
+  }
+  thread_local std::array<FaceParts, kMaxFieldsPerTerm> parts;
+  for (std::size_t i = 0; i < fields; ++i) parts[i].resize(m);
   return parts;
 }
 
-void gather(const mesh::Mesh& m, const FaceParts& parts, LinearSystem& sys) {
-  detail::gather_sides(m, parts.diag_owner, parts.diag_neighbour, sys.diag);
-  detail::gather_antisymmetric(m, parts.source, sys.source);
+// Each field's parts into its system, all fields in one pass over the cells' faces; per field
+// the sums are those of detail::gather_sides and detail::gather_antisymmetric, in their order.
+template <std::size_t N>
+void gather_fields(const mesh::Mesh& m, const std::array<FaceParts, kMaxFieldsPerTerm>& parts,
+                   std::span<const FieldTerm> fields) {
+  const int nc = m.n_cells();
+  const int* offsets = m.cell_face_offsets.data();
+  const int* faces = m.cell_faces.data();
+  const int* owner = m.owner.data();
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < nc; ++c) {
+    std::array<double, N> diag{}, source{};
+    for (int k = offsets[c]; k < offsets[c + 1]; ++k) {
+      const int f = faces[k];
+      const int side = owner[f] != c;
+      for (std::size_t i = 0; i < N; ++i) {
+        const double part[2] = {parts[i].diag_owner[f], parts[i].diag_neighbour[f]};
+        const double q = parts[i].source[f];
+        const double sign[2] = {q, -q};
+        diag[i] += part[side];
+        source[i] += sign[side];
+      }
+    }
+    for (std::size_t i = 0; i < N; ++i) {
+      fields[i].sys->diag[c] += diag[i];
+      fields[i].sys->source[c] += source[i];
+    }
+  }
+}
+
+void gather(const mesh::Mesh& m, const std::array<FaceParts, kMaxFieldsPerTerm>& parts,
+            std::span<const FieldTerm> fields) {
+  switch (fields.size()) {
+    case 1:
+      gather_fields<1>(m, parts, fields);
+      break;
+    case 2:
+      gather_fields<2>(m, parts, fields);
+      break;
+    default:
+      gather_fields<3>(m, parts, fields);
+      break;
+  }
 }
 
 }  // namespace
 
 void add_diffusion(const mesh::Mesh& m, std::span<const double> gamma,
                    const BoundaryCoefficients& bc, std::span<const Vec3> grad, LinearSystem& sys) {
+  const FieldTerm field{{}, grad, &bc, &sys};
+  add_diffusion(m, gamma, std::span<const FieldTerm>(&field, 1));
+}
+
+void add_diffusion(const mesh::Mesh& m, std::span<const double> gamma,
+                   std::span<const FieldTerm> fields) {
   const int ni = m.n_internal_faces();
   const int nf = m.n_faces();
-  FaceParts& parts = face_parts(m);
-  const bool correct = !grad.empty();
+  const std::size_t n = fields.size();
+  std::array<FaceParts, kMaxFieldsPerTerm>& parts = face_parts(m, n);
 #pragma omp parallel for schedule(static)
   for (int f = 0; f < ni; ++f) {
     const auto [delta, k] = over_relaxed(m, f);
     const double d = gamma[f] * delta;
-    sys.upper[f] -= d;
-    sys.lower[f] -= d;
-    parts.diag_owner[f] = d;
-    parts.diag_neighbour[f] = d;
-    parts.source[f] = correct ? gamma[f] * dot(k, face_gradient(m, grad, f)) : 0.0;
-  }
-  for (int f = ni; f < nf; ++f) {  // a few hundred faces: serial
-    const int b = f - ni;
-    const double ga = gamma[f] * m.face_areas[f];
-    parts.diag_owner[f] = -ga * bc.gradient_internal[b];
-    double source = ga * bc.gradient_boundary[b];
-    if (correct) {
-      source += ga * bc.gradient_internal[b] * dot(grad[m.owner[f]], boundary_skew(m, f));
+    for (std::size_t i = 0; i < n; ++i) {
+      LinearSystem& sys = *fields[i].sys;
+      sys.upper[f] -= d;
+      sys.lower[f] -= d;
+      parts[i].diag_owner[f] = d;
+      parts[i].diag_neighbour[f] = d;
+      const std::span<const Vec3> grad = fields[i].grad;
+      parts[i].source[f] = !grad.empty() ? gamma[f] * dot(k, face_gradient(m, grad, f)) : 0.0;
     }
-    parts.source[f] = source;
   }
-  gather(m, parts, sys);
+  for (std::size_t i = 0; i < n; ++i) {
+    const BoundaryCoefficients& bc = *fields[i].bc;
+    const std::span<const Vec3> grad = fields[i].grad;
+    for (int f = ni; f < nf; ++f) {  // a few hundred faces: serial
+      const int b = f - ni;
+      const double ga = gamma[f] * m.face_areas[f];
+      parts[i].diag_owner[f] = -ga * bc.gradient_internal[b];
+      double source = ga * bc.gradient_boundary[b];
+      if (!grad.empty()) {
+        source += ga * bc.gradient_internal[b] * dot(grad[m.owner[f]], boundary_skew(m, f));
+      }
+      parts[i].source[f] = source;
+    }
+  }
+  gather(m, parts, fields);
 }
 
 void diffusive_flux(const mesh::Mesh& m, std::span<const double> gamma,
@@ -124,41 +183,47 @@ void boundary_diffusive_flux(const mesh::Mesh& m, std::span<const double> gamma,
 void add_convection(const mesh::Mesh& m, std::span<const double> mass_flux,
                     const BoundaryCoefficients& bc, const ConvectionScheme& scheme,
                     std::span<const double> phi, std::span<const Vec3> grad, LinearSystem& sys) {
+  const FieldTerm field{phi, grad, &bc, &sys};
+  add_convection(m, mass_flux, scheme, std::span<const FieldTerm>(&field, 1));
+}
+
+void add_convection(const mesh::Mesh& m, std::span<const double> mass_flux,
+                    const ConvectionScheme& scheme, std::span<const FieldTerm> fields) {
   const int ni = m.n_internal_faces();
   const int nf = m.n_faces();
   const bool correct = !scheme.is_upwind();
-  FaceParts& parts = face_parts(m);
+  const std::size_t n = fields.size();
+  std::array<FaceParts, kMaxFieldsPerTerm>& parts = face_parts(m, n);
 #pragma omp parallel for schedule(static)
   for (int f = 0; f < ni; ++f) {
-    const int p = m.owner[f];
-    const int n = m.neighbour[f];
     const double flux = mass_flux[f];
     // Upwind (Patankar Eq. 5.37): a_N = max(-F, 0) for the owner, max(F, 0) for the neighbour.
-    parts.diag_owner[f] = std::max(flux, 0.0);
-    sys.upper[f] += std::min(flux, 0.0);
-    parts.diag_neighbour[f] = std::max(-flux, 0.0);
-    sys.lower[f] -= std::max(flux, 0.0);
-    double deferred = 0.0;
-    if (correct) {
-      const bool from_owner = flux >= 0.0;
-      const int u = from_owner ? p : n;
-      FaceStencil s;
-      s.phi_upwind = phi[u];
-      s.phi_downwind = phi[from_owner ? n : p];
-      s.weight_upwind = from_owner ? m.face_weights[f] : 1.0 - m.face_weights[f];
-      if (!grad.empty()) s.grad_upwind = grad[u];
-      s.to_face = m.face_centres[f] - m.cell_centres[u];
-      deferred = flux * (scheme.face_value(s) - s.phi_upwind);
+    for (std::size_t i = 0; i < n; ++i) {
+      LinearSystem& sys = *fields[i].sys;
+      parts[i].diag_owner[f] = std::max(flux, 0.0);
+      sys.upper[f] += std::min(flux, 0.0);
+      parts[i].diag_neighbour[f] = std::max(-flux, 0.0);
+      sys.lower[f] -= std::max(flux, 0.0);
+      parts[i].source[f] = -0.0;  // upwind's correction; the scheme's below
     }
-    parts.source[f] = -deferred;
   }
-  for (int f = ni; f < nf; ++f) {  // a few hundred faces: serial
-    const int b = f - ni;
-    const double flux = mass_flux[f];
-    parts.diag_owner[f] = flux * bc.value_internal[b];
-    parts.source[f] = -flux * bc.value_boundary[b];
+  if (correct) {
+    std::array<ConvectedField, kMaxFieldsPerTerm> convected;
+    for (std::size_t i = 0; i < n; ++i) {
+      convected[i] = {fields[i].phi, fields[i].grad, parts[i].source};
+    }
+    scheme.deferred_corrections(m, mass_flux, std::span<const ConvectedField>(convected.data(), n));
   }
-  gather(m, parts, sys);
+  for (std::size_t i = 0; i < n; ++i) {
+    const BoundaryCoefficients& bc = *fields[i].bc;
+    for (int f = ni; f < nf; ++f) {  // a few hundred faces: serial
+      const int b = f - ni;
+      const double flux = mass_flux[f];
+      parts[i].diag_owner[f] = flux * bc.value_internal[b];
+      parts[i].source[f] = -flux * bc.value_boundary[b];
+    }
+  }
+  gather(m, parts, fields);
 }
 
 void add_euler_ddt(const mesh::Mesh& m, std::span<const double> rho_alpha,

@@ -39,6 +39,24 @@ void add_convection(const mesh::Mesh& m, std::span<const double> mass_flux,
                     const BoundaryCoefficients& bc, const ConvectionScheme& scheme,
                     std::span<const double> phi, std::span<const Vec3> grad, LinearSystem& sys);
 
+// Several fields whose terms share one matrix (the velocity components: convected by one mass
+// flux, diffused with one Gamma), each with its own values, gradient, boundary condition and
+// system. The calls below with a span of them loop over the faces once: the internal faces'
+// coefficients are the same for all, so each system gets the matrix and the source that the
+// one-field call would give it, bit for bit (the one-field calls are these with one field).
+struct FieldTerm {
+  std::span<const double> phi;  // the field (convection's deferred correction)
+  std::span<const Vec3> grad;   // its gradient (empty: no correction where that is allowed)
+  const BoundaryCoefficients* bc = nullptr;
+  LinearSystem* sys = nullptr;
+};
+inline constexpr int kMaxFieldsPerTerm = 3;  // a velocity's components
+
+void add_diffusion(const mesh::Mesh& m, std::span<const double> gamma,
+                   std::span<const FieldTerm> fields);
+void add_convection(const mesh::Mesh& m, std::span<const double> mass_flux,
+                    const ConvectionScheme& scheme, std::span<const FieldTerm> fields);
+
 // Implicit Euler, d(rho_alpha phi)/dt ~ (rho_alpha phi - rho_alpha_old phi_old) / dt per unit
 // volume (the paper's time scheme).
 void add_euler_ddt(const mesh::Mesh& m, std::span<const double> rho_alpha,

@@ -32,6 +32,7 @@ class EigenIterativeSolver final : public LinearSolver {
       solver_.preconditioner().setDroptol(1e-3);
       solver_.preconditioner().setFillfactor(2);
     }
+    prepared_ = nullptr;
     solver_.compute(a);
     if (solver_.info() != Eigen::Success) {
       throw RunError(
@@ -39,6 +40,18 @@ class EigenIterativeSolver final : public LinearSolver {
                       "equation (matrix not suitable for it)",
                       settings_.type, what));
     }
+    prepared_ = &a;
+    return solve_prepared(b, x, what);
+  }
+
+  SolveReport solve_same_matrix(const SparseMatrix& a, const Vector& b, Vector& x,
+                                std::string_view what) override {
+    if (prepared_ != &a) return solve(a, b, x, what);
+    return solve_prepared(b, x, what);
+  }
+
+ private:
+  SolveReport solve_prepared(const Vector& b, Vector& x, std::string_view what) {
     solver_._solve_with_guess_impl(b, x);  // in place from the guess x (no copies)
     SolveReport report{static_cast<int>(solver_.iterations()), solver_.error()};
     if (solver_.info() != Eigen::Success || !std::isfinite(report.residual)) {
@@ -51,9 +64,9 @@ class EigenIterativeSolver final : public LinearSolver {
     return report;
   }
 
- private:
   LinearSolverSettings settings_;
   EigenSolver solver_;
+  const SparseMatrix* prepared_ = nullptr;  // the matrix the preconditioner is of
 };
 
 // SparseLdlt (Eigen's SimplicialLDLT to the bit, its pattern work done once: sparse_ldlt.hpp)

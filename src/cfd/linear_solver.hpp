@@ -44,6 +44,13 @@ class LinearSolver {
   // reached if it does not converge (or the preconditioner cannot be built).
   virtual SolveReport solve(const SparseMatrix& a, const Vector& b, Vector& x,
                             std::string_view what) = 0;
+  // solve() for another right-hand side of the matrix of the last solve() on this solver, `a`
+  // unchanged since (the caller vouches): the preconditioner is not built again. The velocity
+  // components share their matrix when their boundary conditions treat them alike.
+  virtual SolveReport solve_same_matrix(const SparseMatrix& a, const Vector& b, Vector& x,
+                                        std::string_view what) {
+    return solve(a, b, x, what);
+  }
   // Work on `a` alone, ahead of solve() with the same matrix: the direct solvers' factorisation
   // (and cg_lagged_cholesky's when its factors are due), so that a caller can run it on one
   // thread while another assembles the right-hand side. Optional: solve() does it if needed.

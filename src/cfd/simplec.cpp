@@ -200,7 +200,7 @@ void FlowSolver::initialise_flux() {
   alpha_last_step_ = alpha_;
 }
 
-void FlowSolver::assemble_momentum(int k, MomentumComponent& part) {
+void FlowSolver::assemble_momentum() {
   const mesh::Mesh& m = *mesh_;
   const int nc = m.n_cells();
   const int ni = m.n_internal_faces();
@@ -209,40 +209,56 @@ void FlowSolver::assemble_momentum(int k, MomentumComponent& part) {
   Workspace& work = work_;
   const FaceScalarField& gamma = work.gamma;
   const std::array<CellVectorField, 3>& grad_u = work.grad_u;
-  CellScalarField& u = work.uk[k];
-  LinearSystem& system = part.system;
-  system.clear();
-  add_convection(m, flux_, velocity_bc_[k], *scheme_, u, grad_u[k], system);
-  add_diffusion(m, gamma, velocity_bc_[k], grad_u[k], system);
-  if (time_step_ > 0.0) {
-    component_into(u_old_, k, part.u_old_k);
-    add_euler_ddt(m, work.rho_alpha, work.rho_alpha_old, part.u_old_k, time_step_, system);
+  // The components' convection and diffusion in one pass over the faces: one mass flux, one
+  // mu_eff, so one matrix; each component its own deferred corrections and boundary values.
+  std::array<FieldTerm, 3> fields;
+  for (int k = 0; k < dim; ++k) {
+    momentum_[k].system.clear();
+    fields[k] = {work.uk[k], grad_u[k], &velocity_bc_[k], &momentum_[k].system};
   }
-  component_into(source_explicit_, k, part.s_k);
-  add_source(m, part.s_k, source_implicit_, system);
+  const std::span<const FieldTerm> components(fields.data(), static_cast<std::size_t>(dim));
+  add_convection(m, flux_, *scheme_, components);
+  add_diffusion(m, gamma, components);
+  for (int k = 0; k < dim; ++k) {
+    MomentumComponent& part = momentum_[k];
+    if (time_step_ > 0.0) {
+      component_into(u_old_, k, part.u_old_k);
+      add_euler_ddt(m, work.rho_alpha, work.rho_alpha_old, part.u_old_k, time_step_, part.system);
+    }
+    component_into(source_explicit_, k, part.s_k);
+    add_source(m, part.s_k, source_implicit_, part.system);
+  }
   // div(alpha mu (grad u)^T), explicit: sum_f gamma_f (grad u)^T_f . S_f, component k is
-  // sum_j (d u_j / d x_k)_f S_j.
-  FaceScalarField& term = part.face_term;
+  // sum_j (d u_j / d x_k)_f S_j; the face gradients once for all k.
 #pragma omp parallel for schedule(static)
   for (int f = 0; f < nf; ++f) {
     const Vec3& s = m.face_area_vectors[f];
-    double t = 0.0;
+    std::array<Vec3, 3> g;
     for (int j = 0; j < dim; ++j) {
-      const Vec3 g = f < ni ? grad_u[j][m.owner[f]] * m.face_weights[f] +
-                                  grad_u[j][m.neighbour[f]] * (1.0 - m.face_weights[f])
-                            : grad_u[j][m.owner[f]];
-      t += g[k] * s[j];
+      g[j] = f < ni ? grad_u[j][m.owner[f]] * m.face_weights[f] +
+                          grad_u[j][m.neighbour[f]] * (1.0 - m.face_weights[f])
+                    : grad_u[j][m.owner[f]];
     }
-    term[f] = t * gamma[f];
+    for (int k = 0; k < dim; ++k) {
+      double t = 0.0;
+      for (int j = 0; j < dim; ++j) t += g[j][k] * s[j];
+      momentum_[k].face_term[f] = t * gamma[f];
+    }
   }
-  detail::gather_antisymmetric(m, term, system.source);
-  relax(settings_.velocity_relaxation, u, system);
-  work.diag[k] = system.diag;
-  work.h[k] = system.source;  // without the pressure gradient
+  for (int k = 0; k < dim; ++k) {
+    MomentumComponent& part = momentum_[k];
+    LinearSystem& system = part.system;
+    const CellScalarField& u = work.uk[k];
+    detail::gather_antisymmetric(m, part.face_term, system.source);
+    relax(settings_.velocity_relaxation, u, system);
+    work.diag[k] = system.diag;
+    work.h[k] = system.source;  // without the pressure gradient
 #pragma omp parallel for schedule(static)
-  for (int c = 0; c < nc; ++c) system.source[c] -= m.cell_volumes[c] * work.grad_p_old[c][k];
-  part.residual = system.normalised_residual(m, u);
-  pattern_.fill(system, part.matrix);
+    for (int c = 0; c < nc; ++c) system.source[c] -= m.cell_volumes[c] * work.grad_p_old[c][k];
+    part.residual = system.normalised_residual(m, u);
+    part.matrix_of_first = k > 0 && system.diag == momentum_[0].system.diag;
+    if (!part.matrix_of_first) pattern_.fill(system, part.matrix);
+  }
 }
 
 void FlowSolver::solve_momentum(int k, MomentumComponent& part) {
@@ -252,7 +268,11 @@ void FlowSolver::solve_momentum(int k, MomentumComponent& part) {
   LinearSystem& system = part.system;
   part.x = Eigen::Map<const Vector>(u.data(), nc);
   part.b = Eigen::Map<const Vector>(system.source.data(), nc);
-  part.iterations = part.solver->solve(part.matrix, part.b, part.x, "momentum").iterations;
+  MomentumComponent& first = momentum_[0];
+  part.iterations = (part.matrix_of_first
+                         ? first.solver->solve_same_matrix(first.matrix, part.b, part.x, "momentum")
+                         : part.solver->solve(part.matrix, part.b, part.x, "momentum"))
+                        .iterations;
   Eigen::Map<Vector>(u.data(), nc) = part.x;
   part.final_residual = settings_.report_final_residuals ? system.normalised_residual(m, u) : 0.0;
   // H(u*) = b - sum_N a_N u*_N.
@@ -386,21 +406,10 @@ FlowIterationReport FlowSolver::iterate(double time_step) {
   work.u_prev = u_;
   work.flux_prev = flux_;
 
-  // 1. Momentum predictor, assembled: the components side by side, one per thread (each
-  // component's loops then run on its thread alone, so the result is the same on any thread
-  // count). An exception may not leave a parallel region: it is carried out and rethrown.
+  // 1. Momentum predictor, assembled.
   std::array<std::vector<double>, 3>& diag = work.diag;
-  std::array<std::exception_ptr, 3> failure;
-#pragma omp parallel for schedule(static, 1) num_threads(std::min(dim, omp_get_max_threads()))
+  assemble_momentum();
   for (int k = 0; k < dim; ++k) {
-    try {
-      assemble_momentum(k, momentum_[k]);
-    } catch (...) {
-      failure[k] = std::current_exception();
-    }
-  }
-  for (int k = 0; k < dim; ++k) {
-    if (failure[k]) std::rethrow_exception(failure[k]);
     report.momentum_residual = std::max(report.momentum_residual, momentum_[k].residual);
   }
 

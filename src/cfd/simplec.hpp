@@ -195,9 +195,13 @@ class FlowSolver {
     FaceScalarField face_term;
     double residual = 0.0, final_residual = 0.0;
     int iterations = 0;
+    // Its matrix is component 0's, bit for bit (the same diagonal: the boundary conditions
+    // treat the components alike; the off-diagonal coefficients are always the same): solved
+    // with component 0's matrix and preconditioner.
+    bool matrix_of_first = false;
   };
-  void assemble_momentum(int k, MomentumComponent& part);  // and fill its matrix
-  void solve_momentum(int k, MomentumComponent& part);     // and H(u*) = b - sum a_N u*_N
+  void assemble_momentum();                             // all components, and fill their matrices
+  void solve_momentum(int k, MomentumComponent& part);  // and H(u*) = b - sum a_N u*_N
   // Steps 2-3 of iterate() after the momentum solves: HbyA, its Rhie-Chow face fluxes and their
   // divergence with the accumulation (the pressure equation's right-hand side).
   void flux_of_hbya(bool transient, double time_step);

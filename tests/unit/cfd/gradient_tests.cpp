@@ -2,6 +2,12 @@
 // linear fields (Moukalled et al. 2016, Sec. 9.3 and Sec. 8.6).
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
+#include <span>
+#include <string>
+#include <vector>
+
 #include "cfd/discretisation.hpp"
 #include "cfd/gradient.hpp"
 #include "cfd/linear_system.hpp"
@@ -121,6 +127,61 @@ TEST(Diffusion, FaceFluxesMatchTheMatrixRows) {
     if (f < m.n_internal_faces()) out[m.neighbour[f]] -= flux[f];
   }
   for (int c = 0; c < m.n_cells(); ++c) EXPECT_NEAR(ax[c] - sys.source[c], -out[c], 1e-12);
+}
+
+// Two fields sharing one term (the velocity components): one pass over the faces gives each
+// system what the one-field call gives it, bit for bit, with other boundary conditions per field,
+// a mass flux of both signs and every convection scheme (the face loop inlines the scheme's
+// face value), and diffusion with and without the gradient correction.
+TEST(Terms, FieldsSharingAMatrixGetTheOneFieldCallsBitForBit) {
+  const mesh::Mesh m = testing::distorted_mesh(7);
+  const int ni = m.n_internal_faces();
+  std::array<BoundaryCoefficients, 2> bc{BoundaryCoefficients(m), BoundaryCoefficients(m)};
+  for (int f = ni; f < m.n_faces(); ++f) {
+    const int b = f - ni;
+    bc[0].set_fixed_value(b, boundary_delta(m, f), 0.2 + 0.01 * b);
+    if (m.face_centres[f][1] < 1e-12) {
+      bc[1].set_fixed_value(b, boundary_delta(m, f), -0.4);
+    } else {
+      bc[1].set_fixed_gradient(b, boundary_delta(m, f), 0.1 * b);
+    }
+  }
+  std::array<std::vector<double>, 2> phi;
+  std::array<std::vector<Vec3>, 2> grad;
+  for (int i = 0; i < 2; ++i) {
+    phi[i].resize(m.n_cells());
+    grad[i].resize(m.n_cells());
+    for (int c = 0; c < m.n_cells(); ++c) {
+      phi[i][c] = std::sin(1.0 + 3.0 * c + i);
+      grad[i][c] = Vec3{{std::cos(2.0 * c - i), std::sin(0.5 * c + i), 0.0}};
+    }
+  }
+  std::vector<double> flux(m.n_faces()), gamma(m.n_faces());
+  for (int f = 0; f < m.n_faces(); ++f) {
+    flux[f] = std::sin(0.7 * f);  // both signs
+    gamma[f] = 1.0 + 0.1 * std::sin(1.0 * f);
+  }
+  const auto same = [](const LinearSystem& a, const LinearSystem& b) {
+    return a.diag == b.diag && a.upper == b.upper && a.lower == b.lower && a.source == b.source;
+  };
+  for (const std::string& name : convection_scheme_names()) {
+    const auto scheme = make_convection_scheme(name);
+    std::array<LinearSystem, 2> alone{LinearSystem(m), LinearSystem(m)};
+    std::array<LinearSystem, 2> shared{LinearSystem(m), LinearSystem(m)};
+    std::array<FieldTerm, 2> fields;
+    for (int i = 0; i < 2; ++i) {
+      const std::span<const Vec3> g = i == 1 ? std::span<const Vec3>{} : grad[i];
+      add_convection(m, flux, bc[i], *scheme, phi[i], grad[i], alone[i]);
+      add_diffusion(m, gamma, bc[i], g, alone[i]);
+      fields[i] = {phi[i], grad[i], &bc[i], &shared[i]};
+    }
+    add_convection(m, flux, *scheme, fields);
+    fields[1].grad = {};  // the second field without the non-orthogonal correction
+    add_diffusion(m, gamma, fields);
+    for (int i = 0; i < 2; ++i) EXPECT_TRUE(same(alone[i], shared[i])) << name << " field " << i;
+    EXPECT_FALSE(same(shared[0], shared[1]));  // the fields' own sources and boundaries
+    EXPECT_EQ(shared[0].upper, shared[1].upper);
+  }
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <cmath>
+#include <string>
 
 #include "cfd/boundary_condition.hpp"
 #include "cfd/dilu_preconditioner.hpp"
@@ -126,6 +127,33 @@ TEST(LinearSolver, KrylovSolversTakeEachNewMatrixOfTheSamePattern) {
       solver->solve(*a, b, x, "test");
       EXPECT_LE((b - *a * x).norm(), 1.01e-10 * b.norm()) << name;
     }
+  }
+}
+
+// A second right-hand side of the last matrix (the velocity components' shared matrix): the
+// same bits as a solver that builds its preconditioner afresh, for every registered solver; a
+// matrix other than the last one is taken as new.
+TEST(LinearSolver, SolveSameMatrixIsASolveWithTheKeptPreconditioner) {
+  const SparseMatrix first = convection_diffusion(30, 5.0, 0.5);
+  const SparseMatrix second = convection_diffusion(30, 1.0, 2.0);
+  const Vector b1 = Vector::LinSpaced(first.rows(), 1.0, 2.0);
+  const Vector b2 = Vector::LinSpaced(first.rows(), -3.0, 1.0);
+  for (const std::string& name : linear_solver_names()) {
+    if (name == "cg_ic" || name == "cg_diagonal" || name == "direct_ldlt" ||
+        name == "cg_lagged_cholesky") {
+      continue;  // for symmetric matrices; convection_diffusion is not
+    }
+    auto kept = make_linear_solver({name, 1e-10, 1000});
+    Vector x1 = Vector::Zero(first.rows());
+    kept->solve(first, b1, x1, "test");
+    Vector x2 = Vector::Zero(first.rows());
+    kept->solve_same_matrix(first, b2, x2, "test");
+    Vector fresh_x2 = Vector::Zero(first.rows());
+    make_linear_solver({name, 1e-10, 1000})->solve(first, b2, fresh_x2, "test");
+    EXPECT_TRUE(x2 == fresh_x2) << name;
+    Vector y = Vector::Zero(second.rows());
+    kept->solve_same_matrix(second, b2, y, "test");  // not the last matrix: built anew
+    EXPECT_LE((b2 - second * y).norm(), 1.01e-10 * b2.norm()) << name;
   }
 }
 
