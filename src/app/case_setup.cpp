@@ -85,6 +85,7 @@ void prepare_gas(CaseSetup& s, const std::string& where) {
   check_name(where, "gas.energy_convection", g.energy_convection, cfd::convection_scheme_names());
   check_name(where, "gas.pressure_solver", g.pressure_solver, cfd::linear_solver_names());
   check_name(where, "gas.momentum_solver", g.momentum_solver, cfd::linear_solver_names());
+  check_name(where, "gas.scalar_solver", g.scalar_solver, cfd::linear_solver_names());
   std::vector<std::string> drags, nusselts;
   for (const auto& m : coupling::drag_models) drags.emplace_back(m.name);
   for (const auto& m : coupling::nusselt_models) nusselts.emplace_back(m.name);
@@ -103,10 +104,10 @@ void prepare_gas(CaseSetup& s, const std::string& where) {
   gas.flow.velocity_relaxation = g.velocity_relaxation;
   gas.flow.momentum_solver = {g.momentum_solver, g.momentum_tolerance, 1000};
   gas.flow.pressure_solver = {g.pressure_solver, g.pressure_tolerance, 4000};
-  gas.turbulence_settings.solver = {g.momentum_solver, g.momentum_tolerance, 1000};
+  gas.turbulence_settings.solver = {g.scalar_solver, g.momentum_tolerance, 1000};
   gas.turbulence_settings.relaxation = 1.0;  // transient: the time term bounds the update
   gas.energy_settings = {
-      g.energy_convection, {g.momentum_solver, g.momentum_tolerance, 1000}, 1.0, "energy"};
+      g.energy_convection, {g.scalar_solver, g.momentum_tolerance, 1000}, 1.0, "energy"};
 
   for (const std::string& patch : s.mesh.patch_names()) {
     const auto it = std::find_if(g.boundaries.begin(), g.boundaries.end(),

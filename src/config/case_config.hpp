@@ -112,7 +112,8 @@ struct GasConfig {
   double momentum_tolerance = 1e-8;  // relative residual of the linear solvers
   double pressure_tolerance = 1e-8;
   std::string pressure_solver;  // linear solver registry name (cfd/linear_solver.hpp)
-  std::string momentum_solver;  // the same, for momentum, k, epsilon and energy
+  std::string momentum_solver;  // the same, for the momentum equations
+  std::string scalar_solver;    // the same, for k, epsilon and energy
   bool energy = true;           // solve Eq. 23
   bool gravity = true;          // alpha rho_f g in Eq. 19
   std::vector<GasBoundaryConfig> boundaries;

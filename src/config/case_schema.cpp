@@ -457,12 +457,21 @@ std::vector<KeySpec> build_case_schema() {
       {.path = "gas.momentum_solver",
        .type = K::string,
        .presence = P::defaulted,
-       .description = "linear solver of the momentum, k, epsilon and energy equations "
-                      "(registry name: bicgstab_dilu, bicgstab_diagonal, bicgstab_ilu, "
-                      "direct_lu, ...; docs/cfd.md). bicgstab_dilu is the fastest measured on "
-                      "the paper's mesh, whose thin cells at the tube slow Jacobi",
+       .description = "linear solver of the momentum equations (registry name: bicgstab_dilu, "
+                      "bicgstab_diagonal, bicgstab_ilu, direct_lu, ...; docs/cfd.md). "
+                      "bicgstab_dilu is the fastest measured on the paper's mesh, whose thin "
+                      "cells at the tube slow Jacobi",
        .default_value = std::string("bicgstab_dilu"),
        .bind = member(&CaseConfig::gas, &GasConfig::momentum_solver)},
+      {.path = "gas.scalar_solver",
+       .type = K::string,
+       .presence = P::defaulted,
+       .description = "linear solver of the k, epsilon and energy equations (registry names "
+                      "as gas.momentum_solver). bicgstab_diagonal is the fastest measured in "
+                      "Case 1's bed: their time terms dominate, epsilon takes one iteration "
+                      "either way, and Jacobi costs no set-up (docs/results.md, \"Cost\")",
+       .default_value = std::string("bicgstab_diagonal"),
+       .bind = member(&CaseConfig::gas, &GasConfig::scalar_solver)},
       {.path = "gas.energy",
        .type = K::boolean,
        .presence = P::defaulted,
