@@ -78,11 +78,7 @@ class LdltFactors {
   [[nodiscard]] Eigen::ComputationInfo info() const {
     return ok_ ? Eigen::Success : Eigen::NumericalIssue;
   }
-  void solve_into(const Vector& b, Vector& x) {
-    x.resize(b.size());
-    const auto n = static_cast<std::size_t>(b.size());
-    ldlt_.solve({b.data(), n}, {x.data(), n});
-  }
+  void solve_into(const Vector& b, Vector& x) { ldlt_.solve(b, x); }
 
  private:
   SparseLdlt ldlt_;
@@ -197,7 +193,7 @@ class LaggedCholeskyCg final : public LinearSolver {
         since_refresh = 0;
       }
       if (since_refresh == 0) {
-        solve_with_factors(r_, z_);
+        factors_.solve(r_, z_);
         p_ = z_;
         rz_ = r_.dot(z_);
       }
@@ -209,7 +205,7 @@ class LaggedCholeskyCg final : public LinearSolver {
       ++iterations;
       ++since_refresh;
       if (r_norm <= target) break;
-      solve_with_factors(r_, z_);
+      factors_.solve(r_, z_);
       const double rz_new = r_.dot(z_);
       p_ = z_ + (rz_new / rz_) * p_;
       rz_ = rz_new;
@@ -227,12 +223,6 @@ class LaggedCholeskyCg final : public LinearSolver {
  private:
   static constexpr int kRefreshIterations = 3;
   static constexpr int kMaxLaggedIterations = 8;
-
-  void solve_with_factors(const Vector& r, Vector& z) {
-    z.resize(r.size());
-    const auto n = static_cast<std::size_t>(r.size());
-    factors_.solve({r.data(), n}, {z.data(), n});
-  }
 
   void refactor(const SparseMatrix& a, std::string_view what) {
     if (!factors_.factorize(a)) {

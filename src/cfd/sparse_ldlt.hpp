@@ -40,6 +40,12 @@ class SparseLdlt {
 
   // x = A^-1 b (x and b of the matrix's size; they may not overlap).
   void solve(std::span<const double> b, std::span<double> x);
+  // The same for Eigen vectors, x sized to b.
+  void solve(const Vector& b, Vector& x) {
+    x.resize(b.size());
+    const auto n = static_cast<std::size_t>(b.size());
+    solve(std::span<const double>(b.data(), n), std::span<double>(x.data(), n));
+  }
 
   // Fields of a panel solved at once, at most.
   static constexpr int kMaxFields = 4;

@@ -6,10 +6,10 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <bit>
+#include <cstdint>
 #include <cstring>
 #include <exception>
-#include <mutex>
-#include <thread>
 
 #include "core/error.hpp"
 #include "core/timer.hpp"
@@ -171,6 +171,19 @@ template <class T>
 bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
 }
+
+// The x and y of each of `u` are `planar`'s, bit for bit (the exchange reads no z).
+bool same_planar_bits(const std::vector<Vec3>& u, const std::vector<Vec2>& planar) {
+  if (u.size() != planar.size()) return false;
+  for (std::size_t c = 0; c < u.size(); ++c) {
+    for (int k = 0; k < 2; ++k) {
+      if (std::bit_cast<std::uint64_t>(u[c][k]) != std::bit_cast<std::uint64_t>(planar[c][k])) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
 }  // namespace
 
 void CoupledSolver::swap_exchange_results() {
@@ -200,39 +213,30 @@ void CoupledSolver::begin_exchange_ahead() {
   for (int k = 0; k < 2; ++k) ahead_.particle_velocity[k] = p.v[k];
   ahead_.particle_temperature = p.temperature;
   ahead_.particle_radius = p.radius;
-  ahead_.flow_velocity = flow_->velocity();
   ahead_.flow_mass_flux = flow_->mass_flux();
   ahead_.flow_void_fraction = flow_->void_fraction();
   ahead_.gas_temperature = exchange_gas_temperature();
   ahead_.blocks = (p.size() + kExchangeBlock - 1) / kExchangeBlock;
-  ahead_.queue->failure = nullptr;
-  ahead_.queue->done.store(0, std::memory_order_relaxed);
-  ahead_.queue->next.store(0, std::memory_order_release);
+  ahead_.queue->start(ahead_.blocks);
 }
 
 void CoupledSolver::exchange_ahead_work() {
   dem::ParticleStore2& p = dem_->particles();
-  for (;;) {
-    const std::size_t b = ahead_.queue->next.fetch_add(1, std::memory_order_acq_rel);
-    if (b >= ahead_.blocks) return;
-    try {
-      exchange_particles(ahead_.inputs, b * kExchangeBlock,
-                         std::min(p.size(), (b + 1) * kExchangeBlock), p, sources_);
-    } catch (...) {
-      const std::lock_guard<std::mutex> lock(ahead_.queue->failure_mutex);
-      if (!ahead_.queue->failure) ahead_.queue->failure = std::current_exception();
-    }
-    ahead_.queue->done.fetch_add(1, std::memory_order_acq_rel);
-  }
+  ahead_.queue->take([&](std::size_t b) {
+    exchange_particles(ahead_.inputs, b * kExchangeBlock,
+                       std::min(p.size(), (b + 1) * kExchangeBlock), p, sources_);
+  });
 }
 
 void CoupledSolver::finish_exchange_ahead() {
-  while (ahead_.queue->done.load(std::memory_order_acquire) < ahead_.blocks)
-    std::this_thread::yield();
-  if (ahead_.queue->failure) {
+  try {
+    ahead_.queue->wait();
+  } catch (...) {
     swap_exchange_results();
-    std::rethrow_exception(ahead_.queue->failure);
+    throw;
   }
+  // On this thread alone, momentum and heat in one pass (handing the heat part to the gas's
+  // thread, when it is done first, made the step no quicker: docs/results.md, "Cost").
   finish_exchange(ahead_.inputs);
   swap_exchange_results();  // the step's own results back under the live names
   ahead_.valid = true;
@@ -245,7 +249,7 @@ bool CoupledSolver::exchange_ahead_is_current() const {
          same_bits(p.v[1], ahead_.particle_velocity[1]) &&
          same_bits(p.temperature, ahead_.particle_temperature) &&
          same_bits(p.radius, ahead_.particle_radius) &&
-         same_bits(flow_->velocity(), ahead_.flow_velocity) &&
+         same_planar_bits(flow_->velocity(), ahead_.cell_velocity) &&  // prepare_exchange's
          same_bits(flow_->mass_flux(), ahead_.flow_mass_flux) &&
          same_bits(flow_->void_fraction(), ahead_.flow_void_fraction) &&
          same_bits(exchange_gas_temperature(), ahead_.gas_temperature);

@@ -46,7 +46,6 @@
 #include <cstdint>
 #include <exception>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -54,6 +53,7 @@
 #include "cfd/energy.hpp"
 #include "cfd/simplec.hpp"
 #include "cfd/turbulence.hpp"
+#include "core/block_queue.hpp"
 #include "coupling/cell_locator.hpp"
 #include "coupling/exchange.hpp"
 #include "coupling/void_fraction.hpp"
@@ -261,16 +261,10 @@ class CoupledSolver {
     std::vector<double> heat;
     std::array<std::vector<double>, 2> particle_velocity;
     std::vector<double> particle_temperature, particle_radius;
-    std::vector<Vec3> flow_velocity;
     std::vector<double> flow_mass_flux, flow_void_fraction, gas_temperature;
     std::size_t blocks = 0;
-    // The blocks' hand-out, apart so that the solver stays movable.
-    struct Queue {
-      std::atomic<std::size_t> next{0}, done{0};
-      std::exception_ptr failure;
-      std::mutex failure_mutex;
-    };
-    std::unique_ptr<Queue> queue = std::make_unique<Queue>();
+    // The blocks' hand-out, held by pointer so that the solver stays movable.
+    std::unique_ptr<BlockQueue> queue = std::make_unique<BlockQueue>();
   };
   ExchangeAhead ahead_;
   PhaseSeconds seconds_;

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
-#include <thread>
 
 #include "core/error.hpp"
 
@@ -84,41 +83,27 @@ void VoidFraction::begin(const dem::ParticleStore2& p) {
   if (p.cell_hint.size() != n) p.cell_hint.assign(n, -1);
   chunks_.resize((n + kBlock - 1) / kBlock);
   particles_ = &p;
-  queue_->failure = nullptr;
-  queue_->done.store(0, std::memory_order_relaxed);
-  queue_->next.store(0, std::memory_order_release);
+  queue_->start(chunks_.size());
 }
 
 void VoidFraction::share_work() {
   const dem::ParticleStore2& p = *particles_;
   const std::size_t n = p.size();
-  for (;;) {
-    const std::size_t b = queue_->next.fetch_add(1, std::memory_order_acq_rel);
-    if (b >= chunks_.size()) return;
-    try {
-      Chunk& chunk = chunks_[b];
-      chunk.cells.clear();
-      chunk.weights.clear();
-      chunk.counts.clear();
-      chunk.outside = 0;
-      const std::size_t end = std::min(n, (b + 1) * kBlock);
-      for (std::size_t i = b * kBlock; i < end; ++i) shares_of(p, i, chunk);
-    } catch (...) {
-      // Kept for finish(): an exception may not leave a thread, and the block still counts
-      // as done, so that finish() does not wait for it.
-      const std::lock_guard<std::mutex> lock(queue_->failure_mutex);
-      if (!queue_->failure) queue_->failure = std::current_exception();
-    }
-    queue_->done.fetch_add(1, std::memory_order_acq_rel);
-  }
+  queue_->take([&](std::size_t b) {
+    Chunk& chunk = chunks_[b];
+    chunk.cells.clear();
+    chunk.weights.clear();
+    chunk.counts.clear();
+    chunk.outside = 0;
+    const std::size_t end = std::min(n, (b + 1) * kBlock);
+    for (std::size_t i = b * kBlock; i < end; ++i) shares_of(p, i, chunk);
+  });
 }
 
 void VoidFraction::finish() {
   const dem::ParticleStore2& p = *particles_;
   const std::size_t n = p.size();
-  // The blocks other threads still hold: a block is some 0.2 ms of work.
-  while (queue_->done.load(std::memory_order_acquire) < chunks_.size()) std::this_thread::yield();
-  if (queue_->failure) std::rethrow_exception(queue_->failure);
+  queue_->wait();  // the blocks other threads still hold: a block is some 0.2 ms of work
   outside_ = 0;
   shares_.offsets.assign(1, 0);
   shares_.cells.clear();

@@ -18,13 +18,11 @@
 // cell shares to a few percent of a particle for cells larger than a particle).
 #pragma once
 
-#include <atomic>
 #include <cstdint>
-#include <exception>
 #include <memory>
-#include <mutex>
 #include <vector>
 
+#include "core/block_queue.hpp"
 #include "coupling/cell_locator.hpp"
 #include "coupling/smoothing.hpp"
 #include "dem/particle_store.hpp"
@@ -92,14 +90,8 @@ class VoidFraction {
   const mesh::Mesh& mesh_;
   const CellLocator& locator_;
   std::vector<Chunk> chunks_;  // one per block of kBlock particles
-  // The work of the compute() under way: the next block to take, the blocks done, and the
-  // first exception of a share_work() (rethrown by finish()). Held by pointer, so that a
-  // VoidFraction moves.
-  struct BlockQueue {
-    std::atomic<std::size_t> next{0}, done{0};
-    std::exception_ptr failure;
-    std::mutex failure_mutex;
-  };
+  // The blocks of the compute() under way (finish() rethrows a block's exception). Held by
+  // pointer, so that a VoidFraction moves.
   const dem::ParticleStore2* particles_ = nullptr;
   std::unique_ptr<BlockQueue> queue_ = std::make_unique<BlockQueue>();
   VoidFractionSettings settings_;
