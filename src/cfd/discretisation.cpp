@@ -38,7 +38,7 @@ struct Decomposition {
   return grad[m.owner[f]] * w + grad[m.neighbour[f]] * (1.0 - w);
 }
 
-// Per-face contributions of one assembly, gathered into the cells afterwards (face_gather.hpp):
+// Per-face contributions of one assembly, gathered into the cells afterwards (gather_fields):
 // the owner's and the neighbour's diagonal parts and the source, which goes to the owner with
 // its sign and to the neighbour with the opposite one. Kept per thread and field, reused
 // between calls.
@@ -60,8 +60,8 @@ std::array<FaceParts, kMaxFieldsPerTerm>& face_parts(const mesh::Mesh& m, std::s
   return parts;
 }
 
-// Each field's parts into its system, all fields in one pass over the cells' faces; per field
-// the sums are those of detail::gather_sides and detail::gather_antisymmetric, in their order.
+// Each field's parts into its system, all fields in one pass over the cells' faces, each cell's
+// faces in their order (face_gather.hpp's way: the owner's part or the neighbour's by index).
 template <std::size_t N>
 void gather_fields(const mesh::Mesh& m, const std::array<FaceParts, kMaxFieldsPerTerm>& parts,
                    std::span<const FieldTerm> fields) {

@@ -38,29 +38,6 @@ inline void gather_antisymmetric(const mesh::Mesh& m, std::span<const double> q,
 // out[c] += sum over the faces f of c of owner_part[f] where c owns f and neighbour_part[f]
 // where it is the neighbour. Both arrays are read at every face index of the cell, so both must
 // hold n_faces() values (the neighbour part of a boundary face is never used).
-inline void gather_sides(const mesh::Mesh& m, std::span<const double> owner_part,
-                         std::span<const double> neighbour_part, std::span<double> out) {
-  const int nc = m.n_cells();
-  const int* offsets = m.cell_face_offsets.data();
-  const int* faces = m.cell_faces.data();
-  const int* owner = m.owner.data();
-  const double* op = owner_part.data();
-  const double* np = neighbour_part.data();
-  double* o = out.data();
-#pragma omp parallel for schedule(static)
-  for (int c = 0; c < nc; ++c) {
-    double sum = 0.0;
-    for (int k = offsets[c]; k < offsets[c + 1]; ++k) {
-      const int f = faces[k];
-      const double part[2] = {op[f], np[f]};
-      sum += part[owner[f] != c];
-    }
-    o[c] += sum;
-  }
-}
-
-// As gather_sides over the internal faces only (arrays of n_internal_faces() values, e.g. the
-// upper and lower coefficients of a LinearSystem).
 inline void gather_internal_sides(const mesh::Mesh& m, std::span<const double> owner_part,
                                   std::span<const double> neighbour_part, std::span<double> out) {
   const int nc = m.n_cells();
