@@ -4,7 +4,9 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <exception>
 
 #include "cfd/discretisation.hpp"
@@ -14,6 +16,13 @@
 
 namespace ember::cfd {
 namespace {
+
+// The two hold the same bits (== would take -0 for 0).
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return std::ranges::equal(a, b, [](double x, double y) {
+    return std::bit_cast<std::uint64_t>(x) == std::bit_cast<std::uint64_t>(y);
+  });
+}
 
 [[gnu::always_inline]] inline Vec3 interpolate_vector(const mesh::Mesh& m, std::span<const Vec3> v,
                                                       int f) {
@@ -256,7 +265,7 @@ void FlowSolver::assemble_momentum() {
 #pragma omp parallel for schedule(static)
     for (int c = 0; c < nc; ++c) system.source[c] -= m.cell_volumes[c] * work.grad_p_old[c][k];
     part.residual = system.normalised_residual(m, u);
-    part.matrix_of_first = k > 0 && system.diag == momentum_[0].system.diag;
+    part.matrix_of_first = k > 0 && same_bits(system.diag, momentum_[0].system.diag);
     if (!part.matrix_of_first) pattern_.fill(system, part.matrix);
   }
 }
