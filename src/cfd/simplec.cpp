@@ -4,25 +4,17 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
-#include <cstdint>
 #include <exception>
 
 #include "cfd/discretisation.hpp"
 #include "cfd/face_gather.hpp"
 #include "cfd/scalar_transport.hpp"
 #include "core/error.hpp"
+#include "core/same_bits.hpp"
 
 namespace ember::cfd {
 namespace {
-
-// The two hold the same bits (== would take -0 for 0).
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return std::ranges::equal(a, b, [](double x, double y) {
-    return std::bit_cast<std::uint64_t>(x) == std::bit_cast<std::uint64_t>(y);
-  });
-}
 
 [[gnu::always_inline]] inline Vec3 interpolate_vector(const mesh::Mesh& m, std::span<const Vec3> v,
                                                       int f) {

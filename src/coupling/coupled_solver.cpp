@@ -6,12 +6,10 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
-#include <bit>
-#include <cstdint>
-#include <cstring>
 #include <exception>
 
 #include "core/error.hpp"
+#include "core/same_bits.hpp"
 #include "core/timer.hpp"
 
 namespace ember::coupling {
@@ -167,20 +165,11 @@ void CoupledSolver::exchange_with_particles() {
 namespace {
 constexpr std::size_t kExchangeBlock = 1024;  // particles per block of the exchange ahead
 
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
-}
-
 // The x and y of each of `u` are `planar`'s, bit for bit (the exchange reads no z).
 bool same_planar_bits(const std::vector<Vec3>& u, const std::vector<Vec2>& planar) {
   if (u.size() != planar.size()) return false;
   for (std::size_t c = 0; c < u.size(); ++c) {
-    for (int k = 0; k < 2; ++k) {
-      if (std::bit_cast<std::uint64_t>(u[c][k]) != std::bit_cast<std::uint64_t>(planar[c][k])) {
-        return false;
-      }
-    }
+    if (!same_bits(u[c][0], planar[c][0]) || !same_bits(u[c][1], planar[c][1])) return false;
   }
   return true;
 }
