@@ -95,7 +95,7 @@ int CellLocator::walk(int from, const Vec2& p, int max_steps) const {
     const auto c = static_cast<std::size_t>(cell);
     Crossing crossing;
     for (std::uint32_t k = edge_offsets_[c]; k < edge_offsets_[c + 1]; ++k) {
-      crossing.consider(edges_[k], p);
+      crossing.consider(edges_[k], p, static_cast<int>(k));
     }
     if (crossing.inside()) return cell;  // on the inner side of every face
     if (crossing.across < 0) return -1;  // out through the boundary: the grid decides
@@ -116,11 +116,28 @@ CellLocator::NearFaces CellLocator::near_faces(int cell, const Vec2& centre, dou
     if (!(signed_distance(edges_[k], centre) < reach)) continue;
     if (near.count == kMaxNearFaces) {
       near.count = kMaxNearFaces + 1;  // too many to list
-      break;
+      return near;
     }
     near.edge[static_cast<std::size_t>(near.count++)] = k;
   }
+  find_beyond(cell, centre, reach, near);
   return near;
+}
+
+void CellLocator::find_beyond(int cell, const Vec2& centre, double reach, NearFaces& near) const {
+  for (int i = 0; i < near.count; ++i) {
+    const int across = edges_[near.edge[static_cast<std::size_t>(i)]].neighbour;
+    int& beyond = near.beyond[static_cast<std::size_t>(i)] = across;
+    if (across < 0) continue;  // a boundary: the grid decides (locate_near)
+    // Out of reach: every face of `across` but the one shared with `cell` (across from it).
+    const auto a = static_cast<std::size_t>(across);
+    for (std::uint32_t k = edge_offsets_[a]; k < edge_offsets_[a + 1]; ++k) {
+      if (edges_[k].neighbour != cell && signed_distance(edges_[k], centre) < reach) {
+        beyond = -1;
+        break;
+      }
+    }
+  }
 }
 
 int CellLocator::locate_near(int cell, const NearFaces& near, const Vec2& p) const {
@@ -128,11 +145,64 @@ int CellLocator::locate_near(int cell, const NearFaces& near, const Vec2& p) con
   // walk()'s first step on the listed faces only, in the same order (the same ties).
   Crossing crossing;
   for (int i = 0; i < near.count; ++i) {
-    crossing.consider(edges_[near.edge[static_cast<std::size_t>(i)]], p);
+    crossing.consider(edges_[near.edge[static_cast<std::size_t>(i)]], p, i);
   }
   if (crossing.inside()) return cell;
+  // The walk's second step would stop in a cell listed as beyond the face crossed.
+  const int beyond = near.beyond[static_cast<std::size_t>(crossing.which)];
+  if (beyond >= 0) return beyond;
   const int found = crossing.across < 0 ? -1 : walk(crossing.across, p, kMaxWalkSteps - 1);
   return found >= 0 ? found : locate(p);
+}
+
+CellLocator::Disk CellLocator::locate_disk(int hint, const Vec2& centre, double reach) const {
+  Disk disk;
+  if (hint >= 0 && hint < mesh_.n_cells()) {
+    // walk(hint, centre), its distances at each cell taken once for the walk's step, the test
+    // that the centre is strictly inside (locate_from) and the faces within reach (near_faces).
+    int cell = hint;
+    for (int step = 0; step < kMaxWalkSteps && cell >= 0; ++step) {
+      Crossing crossing;
+      bool strictly = true;
+      NearFaces& near = disk.near;
+      near.count = 0;
+      const auto c = static_cast<std::size_t>(cell);
+      for (std::uint32_t k = edge_offsets_[c]; k < edge_offsets_[c + 1]; ++k) {
+        const double d = signed_distance(edges_[k], centre);
+        crossing.consider(d, edges_[k], static_cast<int>(k));
+        strictly = strictly && d > 0;
+        if (!(d < reach) || near.count > kMaxNearFaces) continue;
+        if (near.count == kMaxNearFaces) {
+          near.count = kMaxNearFaces + 1;  // too many to list
+        } else {
+          near.edge[static_cast<std::size_t>(near.count++)] = k;
+        }
+      }
+      if (!crossing.inside()) {
+        cell = crossing.across;  // -1: out through the boundary, the grid decides
+        continue;
+      }
+      if (!strictly) break;  // on a face: the grid decides between its cells
+      disk.cell = cell;
+      if (near.all_listed()) find_beyond(cell, centre, reach, near);
+      return disk;
+    }
+  }
+  disk.cell = locate(centre);
+  disk.near = disk.cell < 0 ? NearFaces{} : near_faces(disk.cell, centre, reach);
+  return disk;
+}
+
+std::uint64_t CellLocator::beyond_the_face(const Disk& disk, const Vec2& centre, double reach,
+                                           std::span<const Vec2> unit) const {
+  // locate_near's crossing with one face listed: beyond it when strictly outside its line.
+  const Edge& e = edges_[disk.near.edge[0]];
+  std::uint64_t beyond = 0;
+  for (std::size_t k = 0; k < unit.size(); ++k) {
+    const Vec2 p = centre + reach * unit[k];
+    beyond |= static_cast<std::uint64_t>(signed_distance(e, p) < 0) << k;
+  }
+  return beyond;
 }
 
 int CellLocator::locate_from(int hint, const Vec2& p) const {

@@ -1,6 +1,7 @@
 #include "coupling/void_fraction.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -31,7 +32,10 @@ VoidFraction::VoidFraction(const mesh::Mesh& mesh, const CellLocator& locator,
 
 void VoidFraction::shares_of(const dem::ParticleStore2& p, std::size_t i, Chunk& out) {
   const Vec2 centre = p.position(i);
-  const int home = locator_.locate_from(p.cell_hint[i], centre);
+  const double r = p.radius[i];
+  // Its cell, and the faces of it a sample point can be outside of: those within r of the centre.
+  const CellLocator::Disk disk = locator_.locate_disk(p.cell_hint[i], centre, r);
+  const int home = disk.cell;
   p.cell_hint[i] = home;
   if (home < 0) {
     ++out.outside;
@@ -39,16 +43,35 @@ void VoidFraction::shares_of(const dem::ParticleStore2& p, std::size_t i, Chunk&
     return;
   }
   const std::size_t first = out.cells.size();
-  const double r = p.radius[i];
-  // The faces of its cell a sample point can be outside of: those within r of the centre.
-  const CellLocator::NearFaces near = locator_.near_faces(home, centre, r);
+  const CellLocator::NearFaces& near = disk.near;
+  const double weight = 1.0 / static_cast<double>(samples_.size());
   if (near.count == 0) {
     // Wholly inside its cell (the common case in cells larger than a particle): every sample
     // point is there, no need to locate them.
     out.cells.push_back(home);
     out.weights.push_back(1.0);
+  } else if (near.count == 1 && near.beyond[0] >= 0 && samples_.size() <= 64) {
+    // Across one face into a cell that holds the rest of it (the common straddle): each point
+    // in one of the two, by its side of the face. The cells in the order the points first
+    // reach them, the weights summed point by point, as the general loop below does.
+    const std::uint64_t beyond = locator_.beyond_the_face(disk, centre, r, samples_);
+    const int n_beyond = std::popcount(beyond);
+    const int n_home = static_cast<int>(samples_.size()) - n_beyond;
+    const auto add = [&](int cell, int points) {
+      if (points == 0) return;
+      double w = 0;
+      for (int k = 0; k < points; ++k) w += weight;
+      out.cells.push_back(cell);
+      out.weights.push_back(w);
+    };
+    if ((beyond & 1U) == 0) {
+      add(home, n_home);
+      add(near.beyond[0], n_beyond);
+    } else {
+      add(near.beyond[0], n_beyond);
+      add(home, n_home);
+    }
   } else {
-    const double weight = 1.0 / static_cast<double>(samples_.size());
     for (const Vec2& s : samples_) {
       int cell = locator_.locate_near(home, near, centre + r * s);
       if (cell < 0) cell = home;  // pressed into a wall: counts where its centre is

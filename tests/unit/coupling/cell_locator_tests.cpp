@@ -23,6 +23,11 @@ mesh::Mesh cases_mesh() {
                           {"freeboard_cell_size", 0.012}});
 }
 
+// The point at `angle` and distance `rho` from the centre of the cases' tube (0.075, 0.08).
+Vec2 around_tube(double angle, double rho) {
+  return {{0.075 + rho * std::cos(angle), 0.08 + rho * std::sin(angle)}};
+}
+
 // Brute force over every cell with the area test (sum of the sub-triangle areas) is the
 // reference: the grid search must give the same cell for every point inside the bed, and -1
 // outside it and inside the tube.
@@ -147,7 +152,7 @@ TEST(CellLocator, WalkThroughTheTubesWallLayerGivesTheGridsCell) {
   for (int k = 0; k < 4000; ++k) {
     // A centre within 1.5 mm of the tube (radius 20 mm, centre (0.075, 0.08)).
     const double a = angle(rng), rho = 0.0205 + gap(rng);
-    const Vec2 centre{{0.075 + rho * std::cos(a), 0.08 + rho * std::sin(a)}};
+    const Vec2 centre = around_tube(a, rho);
     const int home = locator.locate(centre);
     ASSERT_GE(home, 0);
     const Vec2 p{{centre[0] + offset(rng), centre[1] + offset(rng)}};
@@ -172,8 +177,9 @@ TEST(CellLocator, WalkThroughTheTubesWallLayerGivesTheGridsCell) {
 
 // The void fraction's search with the faces near the particle listed once (near_faces) gives
 // the cell of the full walk (locate_near(home, p)) for every point within the radius, in the
-// tube's wall layer where a particle spans several cells; no face listed means the disk lies in
-// the cell. Reference: locate_near(home, p), checked against the grid above.
+// tube's wall layer where a particle spans several cells and in the larger cells around it,
+// where a face's cell beyond is listed and taken without a walk; no face listed means the disk
+// lies in the cell. Reference: locate_near(home, p), checked against the grid above.
 TEST(CellLocator, NearFacesGiveTheFullWalksCell) {
   const auto mesh = cases_mesh();
   const CellLocator locator(mesh, 1.25e-3);
@@ -181,14 +187,17 @@ TEST(CellLocator, NearFacesGiveTheFullWalksCell) {
   std::uniform_real_distribution<double> angle(0.0, 2.0 * std::numbers::pi), gap(0.0, 0.04);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const double r = 5e-4;
-  int straddling = 0, whole = 0;
+  int straddling = 0, whole = 0, beyond = 0, walked = 0;
   for (int k = 0; k < 2000; ++k) {
     const double a = angle(rng), rho = 0.0205 + gap(rng);
-    const Vec2 centre{{0.075 + rho * std::cos(a), 0.08 + rho * std::sin(a)}};
+    const Vec2 centre = around_tube(a, rho);
     const int home = locator.locate(centre);
     ASSERT_GE(home, 0);
     const CellLocator::NearFaces near = locator.near_faces(home, centre, r);
     (near.count == 0 ? whole : straddling) += 1;
+    for (int i = 0; i < near.count && near.all_listed(); ++i) {
+      (near.beyond[static_cast<std::size_t>(i)] >= 0 ? beyond : walked) += 1;
+    }
     for (int j = 0; j < 16; ++j) {
       // Uniform in the disk, up to 0.999 r (the sample points' largest radius is below r).
       const double t = angle(rng), s = 0.999 * r * std::sqrt(unit(rng));
@@ -202,6 +211,80 @@ TEST(CellLocator, NearFacesGiveTheFullWalksCell) {
   }
   EXPECT_GT(straddling, 500);  // the layer's thin cells and the small ones around it
   EXPECT_GT(whole, 200);
+  EXPECT_GT(beyond, 200);  // faces whose cell beyond holds the disk's part past them
+  EXPECT_GT(walked, 200);  // faces past which the disk reaches further cells, or the tube
+}
+
+// A disk across one face into a cell that holds the rest of it: beyond_the_face's bits give
+// each point's cell as the full walk does (reference: locate_near(home, p), checked above).
+TEST(CellLocator, OneFaceAcrossGivesTheFullWalksCells) {
+  const auto mesh = cases_mesh();
+  const CellLocator locator(mesh, 1.25e-3);
+  std::mt19937_64 rng(41);
+  std::uniform_real_distribution<double> angle(0.0, 2.0 * std::numbers::pi), gap(0.0, 0.04);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double r = 5e-4;
+  int disks = 0, beyond = 0, home = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const double a = angle(rng), rho = 0.0205 + gap(rng);
+    const Vec2 centre = around_tube(a, rho);
+    const CellLocator::Disk disk = locator.locate_disk(-1, centre, r);
+    ASSERT_GE(disk.cell, 0);
+    if (disk.near.count != 1 || disk.near.beyond[0] < 0) continue;
+    std::vector<Vec2> points;
+    for (int j = 0; j < 16; ++j) {
+      const double t = angle(rng), s = 0.999 * std::sqrt(unit(rng));
+      points.push_back({{s * std::cos(t), s * std::sin(t)}});
+    }
+    const std::uint64_t bits = locator.beyond_the_face(disk, centre, r, points);
+    for (std::size_t j = 0; j < points.size(); ++j) {
+      const int expected = locator.locate_near(disk.cell, centre + r * points[j]);
+      const bool past = ((bits >> j) & 1U) != 0;
+      ASSERT_EQ(past ? disk.near.beyond[0] : disk.cell, expected) << centre[0] << " " << centre[1];
+      (past ? beyond : home) += 1;
+    }
+    ++disks;
+  }
+  EXPECT_GT(disks, 300);
+  EXPECT_GT(beyond, 1000);
+  EXPECT_GT(home, 1000);
+}
+
+// locate_disk (a particle's cell and its faces within the radius, in one pass) gives
+// locate_from's cell and near_faces' list, whatever the hint, in the wall layer and around it.
+// Reference: locate_from and near_faces, checked above.
+TEST(CellLocator, DiskGivesTheCellAndTheNearFacesOfTheTwoSearches) {
+  const auto mesh = cases_mesh();
+  const CellLocator locator(mesh, 1.25e-3);
+  std::mt19937_64 rng(37);
+  std::uniform_real_distribution<double> angle(0.0, 2.0 * std::numbers::pi), gap(0.0, 0.04);
+  std::uniform_real_distribution<double> step(-4e-4, 4e-4);
+  std::uniform_int_distribution<int> any_cell(0, mesh.n_cells() - 1);
+  const double r = 5e-4;
+  int listed = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const double a = angle(rng), rho = 0.0195 + gap(rng);  // some centres inside the tube
+    const Vec2 last = around_tube(a, rho);
+    const Vec2 centre{{last[0] + step(rng), last[1] + step(rng)}};
+    for (int hint : {locator.locate(last), any_cell(rng), -1}) {
+      const CellLocator::Disk disk = locator.locate_disk(hint, centre, r);
+      const int cell = locator.locate_from(hint, centre);
+      ASSERT_EQ(disk.cell, cell) << centre[0] << " " << centre[1];
+      if (cell < 0) {
+        ASSERT_EQ(disk.near.count, 0);
+        continue;
+      }
+      const CellLocator::NearFaces near = locator.near_faces(cell, centre, r);
+      ASSERT_EQ(disk.near.count, near.count);
+      for (int i = 0; i < near.count && near.all_listed(); ++i) {
+        const auto j = static_cast<std::size_t>(i);
+        ASSERT_EQ(disk.near.edge[j], near.edge[j]);
+        ASSERT_EQ(disk.near.beyond[j], near.beyond[j]);
+        ++listed;
+      }
+    }
+  }
+  EXPECT_GT(listed, 2000);
 }
 
 // A cell with more near faces than NearFaces holds (a 12-sided polygon, a disk reaching all its
