@@ -7,6 +7,7 @@
 #include <cstddef>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "mesh/mesh.hpp"
 
 namespace ember::cfd {
@@ -23,8 +24,7 @@ class SchemeFaceLoop : public ConvectionScheme {
     const Scheme& scheme = static_cast<const Scheme&>(*this);
     const int ni = m.n_internal_faces();
     const std::size_t n = fields.size();
-#pragma omp parallel for schedule(static)
-    for (int f = 0; f < ni; ++f) {
+    parallel_for(ni, [&](int f) {
       const double flux = mass_flux[f];
       const bool from_owner = flux >= 0.0;
       const int u = from_owner ? m.owner[f] : m.neighbour[f];
@@ -41,7 +41,7 @@ class SchemeFaceLoop : public ConvectionScheme {
         s.to_face = to_face;
         field.source[f] = -(flux * (scheme.Scheme::face_value(s) - s.phi_upwind));
       }
-    }
+    });
   }
 };
 

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/parallel.hpp"
+
 namespace ember::cfd {
 namespace {
 
@@ -69,8 +71,7 @@ void gather_fields(const mesh::Mesh& m, const std::array<FaceParts, kMaxFieldsPe
   const int* offsets = m.cell_face_offsets.data();
   const int* faces = m.cell_faces.data();
   const int* owner = m.owner.data();
-#pragma omp parallel for schedule(static)
-  for (int c = 0; c < nc; ++c) {
+  parallel_for(nc, [&](int c) {
     std::array<double, N> diag{}, source{};
     for (int k = offsets[c]; k < offsets[c + 1]; ++k) {
       const int f = faces[k];
@@ -87,7 +88,7 @@ void gather_fields(const mesh::Mesh& m, const std::array<FaceParts, kMaxFieldsPe
       fields[i].sys->diag[c] += diag[i];
       fields[i].sys->source[c] += source[i];
     }
-  }
+  });
 }
 
 void gather(const mesh::Mesh& m, const std::array<FaceParts, kMaxFieldsPerTerm>& parts,
@@ -119,8 +120,7 @@ void add_diffusion(const mesh::Mesh& m, std::span<const double> gamma,
   const int nf = m.n_faces();
   const std::size_t n = fields.size();
   std::array<FaceParts, kMaxFieldsPerTerm>& parts = face_parts(m, n);
-#pragma omp parallel for schedule(static)
-  for (int f = 0; f < ni; ++f) {
+  parallel_for(ni, [&](int f) {
     const auto [delta, k] = over_relaxed(m, f);
     const double d = gamma[f] * delta;
     for (std::size_t i = 0; i < n; ++i) {
@@ -132,7 +132,7 @@ void add_diffusion(const mesh::Mesh& m, std::span<const double> gamma,
       const std::span<const Vec3> grad = fields[i].grad;
       parts[i].source[f] = !grad.empty() ? gamma[f] * dot(k, face_gradient(m, grad, f)) : 0.0;
     }
-  }
+  });
   for (std::size_t i = 0; i < n; ++i) {
     const BoundaryCoefficients& bc = *fields[i].bc;
     const std::span<const Vec3> grad = fields[i].grad;
@@ -155,13 +155,12 @@ void diffusive_flux(const mesh::Mesh& m, std::span<const double> gamma,
                     std::span<const Vec3> grad, std::span<double> flux) {
   const int ni = m.n_internal_faces();
   const int nf = m.n_faces();
-#pragma omp parallel for schedule(static)
-  for (int f = 0; f < ni; ++f) {
+  parallel_for(ni, [&](int f) {
     const auto [delta, k] = over_relaxed(m, f);
     double value = gamma[f] * delta * (phi[m.neighbour[f]] - phi[m.owner[f]]);
     if (!grad.empty()) value += gamma[f] * dot(k, face_gradient(m, grad, f));
     flux[f] = value;
-  }
+  });
   boundary_diffusive_flux(
       m, gamma, bc, phi, grad,
       flux.subspan(static_cast<std::size_t>(ni), static_cast<std::size_t>(nf - ni)));
@@ -194,8 +193,7 @@ void add_convection(const mesh::Mesh& m, std::span<const double> mass_flux,
   const bool correct = !scheme.is_upwind();
   const std::size_t n = fields.size();
   std::array<FaceParts, kMaxFieldsPerTerm>& parts = face_parts(m, n);
-#pragma omp parallel for schedule(static)
-  for (int f = 0; f < ni; ++f) {
+  parallel_for(ni, [&](int f) {
     const double flux = mass_flux[f];
     // Upwind (Patankar Eq. 5.37): a_N = max(-F, 0) for the owner, max(F, 0) for the neighbour.
     for (std::size_t i = 0; i < n; ++i) {
@@ -206,7 +204,7 @@ void add_convection(const mesh::Mesh& m, std::span<const double> mass_flux,
       sys.lower[f] -= std::max(flux, 0.0);
       parts[i].source[f] = -0.0;  // upwind's correction; the scheme's below
     }
-  }
+  });
   if (correct) {
     std::array<ConvectedField, kMaxFieldsPerTerm> convected;
     for (std::size_t i = 0; i < n; ++i) {
@@ -230,33 +228,30 @@ void add_euler_ddt(const mesh::Mesh& m, std::span<const double> rho_alpha,
                    std::span<const double> rho_alpha_old, std::span<const double> phi_old,
                    double dt, LinearSystem& sys) {
   const int nc = m.n_cells();
-#pragma omp parallel for schedule(static)
-  for (int c = 0; c < nc; ++c) {
+  parallel_for(nc, [&](int c) {
     const double v = m.cell_volumes[c] / dt;
     sys.diag[c] += rho_alpha[c] * v;
     sys.source[c] += rho_alpha_old[c] * v * phi_old[c];
-  }
+  });
 }
 
 void add_source(const mesh::Mesh& m, std::span<const double> explicit_part,
                 std::span<const double> implicit_coefficient, LinearSystem& sys) {
   const int nc = m.n_cells();
-#pragma omp parallel for schedule(static)
-  for (int c = 0; c < nc; ++c) {
+  parallel_for(nc, [&](int c) {
     if (!explicit_part.empty()) sys.source[c] += m.cell_volumes[c] * explicit_part[c];
     if (!implicit_coefficient.empty()) sys.diag[c] += m.cell_volumes[c] * implicit_coefficient[c];
-  }
+  });
 }
 
 void relax(double lambda, std::span<const double> phi_previous, LinearSystem& sys) {
   if (lambda >= 1.0) return;
   const auto nc = static_cast<std::ptrdiff_t>(sys.diag.size());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t c = 0; c < nc; ++c) {
+  parallel_for(nc, [&](std::ptrdiff_t c) {
     const double a = sys.diag[c] / lambda;
     sys.source[c] += (a - sys.diag[c]) * phi_previous[c];
     sys.diag[c] = a;
-  }
+  });
 }
 
 }  // namespace ember::cfd

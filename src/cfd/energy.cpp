@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 
 namespace ember::cfd {
 namespace {
@@ -52,16 +53,14 @@ void EnergySolver::take_diffusivity(const FlowSolver& flow, const TurbulenceMode
   // faces' value (without alpha), then alpha multiplies all.
   mu_t_f.assign(static_cast<std::size_t>(m.n_faces()), 0.0);
   if (turbulence) interpolate(m, turbulence->turbulent_viscosity(), mu_t_f);
-#pragma omp parallel for schedule(static)
-  for (int f = 0; f < m.n_faces(); ++f) {
+  parallel_for(m.n_faces(), [&](int f) {
     gamma_[f] = thermal_.conductivity / cp + mu_t_f[f] / thermal_.prandtl_turbulent;
-  }
+  });
   if (turbulence) {
     const double prandtl = fluid_.viscosity * cp / thermal_.conductivity;
     turbulence->thermal_wall_diffusivity(prandtl, thermal_.prandtl_turbulent, gamma_);
   }
-#pragma omp parallel for schedule(static)
-  for (int f = 0; f < m.n_faces(); ++f) gamma_[f] *= alpha_f[f];
+  parallel_for(m.n_faces(), [&](int f) { gamma_[f] *= alpha_f[f]; });
 }
 
 double EnergySolver::transport(const FlowSolver& flow, double time_step) {
@@ -74,12 +73,11 @@ double EnergySolver::transport(const FlowSolver& flow, double time_step) {
   for (CellScalarField* c : {&source, &rho_alpha, &rho_alpha_old}) {
     c->resize(static_cast<std::size_t>(nc));
   }
-#pragma omp parallel for schedule(static)
-  for (int c = 0; c < nc; ++c) {
+  parallel_for(nc, [&](int c) {
     source[c] = q_[c] / cp;
     rho_alpha[c] = fluid_.density * alpha[c];
     rho_alpha_old[c] = fluid_.density * flow.void_fraction_old()[c];
-  }
+  });
   ScalarEquationTerms terms;
   terms.mass_flux = flow.mass_flux();
   terms.diffusivity = gamma_;

@@ -9,6 +9,7 @@
 
 #include <span>
 
+#include "core/parallel.hpp"
 #include "mesh/mesh.hpp"
 
 namespace ember::cfd::detail {
@@ -23,8 +24,7 @@ inline void gather_antisymmetric(const mesh::Mesh& m, std::span<const double> q,
   const int* owner = m.owner.data();
   const double* qf = q.data();
   double* o = out.data();
-#pragma omp parallel for schedule(static)
-  for (int c = 0; c < nc; ++c) {
+  parallel_for(nc, [&](int c) {
     double sum = 0.0;
     for (int k = offsets[c]; k < offsets[c + 1]; ++k) {
       const int f = faces[k];
@@ -32,7 +32,7 @@ inline void gather_antisymmetric(const mesh::Mesh& m, std::span<const double> q,
       sum += sign[owner[f] != c];
     }
     o[c] += sum;
-  }
+  });
 }
 
 // out[c] += sum over the faces f of c of owner_part[f] where c owns f and neighbour_part[f]
@@ -48,8 +48,7 @@ inline void gather_internal_sides(const mesh::Mesh& m, std::span<const double> o
   const double* op = owner_part.data();
   const double* np = neighbour_part.data();
   double* o = out.data();
-#pragma omp parallel for schedule(static)
-  for (int c = 0; c < nc; ++c) {
+  parallel_for(nc, [&](int c) {
     double sum = 0.0;
     for (int k = offsets[c]; k < offsets[c + 1]; ++k) {
       const int f = faces[k];
@@ -58,7 +57,7 @@ inline void gather_internal_sides(const mesh::Mesh& m, std::span<const double> o
       sum += part[owner[f] != c];
     }
     o[c] += sum;
-  }
+  });
 }
 
 }  // namespace ember::cfd::detail

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 
 namespace ember::cfd {
 namespace {
@@ -106,8 +107,7 @@ void LeastSquaresGradient::compute(std::span<const double> phi,
   const int* offsets = offsets_.data();
   const int* other = other_.data();
   const Vec3* coefficient = coefficient_.data();
-#pragma omp parallel for schedule(static)
-  for (int c = 0; c < nc; ++c) {
+  parallel_for(nc, [&](int c) {
     const double phi_c = phi[c];
     double g0 = 0.0, g1 = 0.0, g2 = 0.0;
     for (int e = offsets[c]; e < offsets[c + 1]; ++e) {
@@ -118,7 +118,7 @@ void LeastSquaresGradient::compute(std::span<const double> phi,
       g2 += coefficient[e][2] * dphi;
     }
     grad[c] = Vec3{{g0, g1, g2}};
-  }
+  });
 }
 
 std::vector<Vec3> LeastSquaresGradient::compute(std::span<const double> phi,

@@ -6,6 +6,7 @@
 
 #include "cfd/face_gather.hpp"
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 
 namespace ember::cfd {
 
@@ -28,8 +29,7 @@ void LinearSystem::multiply_off_diagonal(const mesh::Mesh& m, std::span<const do
   const int* neighbour = m.neighbour.data();
   const double* up = upper.data();
   const double* low = lower.data();
-#pragma omp parallel for schedule(static)
-  for (int c = 0; c < nc; ++c) {
+  parallel_for(nc, [&](int c) {
     double sum = 0.0;
     for (int k = offsets[c]; k < offsets[c + 1]; ++k) {
       const int f = faces[k];
@@ -41,15 +41,14 @@ void LinearSystem::multiply_off_diagonal(const mesh::Mesh& m, std::span<const do
       sum += coefficient[side] * x[other[side]];
     }
     y[c] = sum;
-  }
+  });
 }
 
 void LinearSystem::multiply(const mesh::Mesh& m, std::span<const double> x,
                             std::span<double> y) const {
   multiply_off_diagonal(m, x, y);
   const int nc = m.n_cells();
-#pragma omp parallel for schedule(static)
-  for (int c = 0; c < nc; ++c) y[c] += diag[c] * x[c];
+  parallel_for(nc, [&](int c) { y[c] += diag[c] * x[c]; });
 }
 
 double LinearSystem::normalised_residual(const mesh::Mesh& m, std::span<const double> x) const {
@@ -68,8 +67,7 @@ double LinearSystem::normalised_residual(const mesh::Mesh& m, std::span<const do
   const double* low = lower.data();
   double* ax_out = ax.data();
   double* sum_out = row_sum.data();
-#pragma omp parallel for schedule(static)
-  for (int c = 0; c < n; ++c) {
+  parallel_for(n, [&](int c) {
     double product = diag[c] * x[c];
     double sum = diag[c];
     for (int k = offsets[c]; k < offsets[c + 1]; ++k) {
@@ -83,7 +81,7 @@ double LinearSystem::normalised_residual(const mesh::Mesh& m, std::span<const do
     }
     ax_out[c] = product;
     sum_out[c] = sum;
-  }
+  });
   const double xbar = std::accumulate(x.begin(), x.end(), 0.0) / n;
   double residual = 0.0;
   double norm = 0.0;
@@ -100,6 +98,7 @@ SparsityPattern::SparsityPattern(const mesh::Mesh& m) {
   // learn where every LDU coefficient lives in Eigen's compressed storage.
   const int nc = m.n_cells();
   const int ni = m.n_internal_faces();
+  if (nc < 1) throw Error("cfd: the mesh " + m.source + " has no cells");
   std::vector<Eigen::Triplet<double>> triplets;
   triplets.reserve(nc + 2 * ni);
   for (int c = 0; c < nc; ++c) triplets.emplace_back(c, c, c + 1.0);
@@ -135,16 +134,11 @@ void SparsityPattern::fill(const LinearSystem& system, SparseMatrix& a) const {
   double* values = a.valuePtr();
   const auto nc = static_cast<std::ptrdiff_t>(diag_position_.size());
   const auto ni = static_cast<std::ptrdiff_t>(upper_position_.size());
-#pragma omp parallel
-  {
-#pragma omp for schedule(static) nowait
-    for (std::ptrdiff_t c = 0; c < nc; ++c) values[diag_position_[c]] = system.diag[c];
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t f = 0; f < ni; ++f) {
-      values[upper_position_[f]] = system.upper[f];
-      values[lower_position_[f]] = system.lower[f];
-    }
-  }
+  parallel_for(nc, [&](std::ptrdiff_t c) { values[diag_position_[c]] = system.diag[c]; });
+  parallel_for(ni, [&](std::ptrdiff_t f) {
+    values[upper_position_[f]] = system.upper[f];
+    values[lower_position_[f]] = system.lower[f];
+  });
 }
 
 }  // namespace ember::cfd

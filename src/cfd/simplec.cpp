@@ -11,6 +11,7 @@
 #include "cfd/face_gather.hpp"
 #include "cfd/scalar_transport.hpp"
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "core/same_bits.hpp"
 
 namespace ember::cfd {
@@ -47,8 +48,7 @@ namespace {
 // out = component k of v (fields.hpp's component) into an existing array.
 void component_into(std::span<const Vec3> v, int k, std::span<double> out) {
   const auto n = static_cast<std::ptrdiff_t>(v.size());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i) out[i] = v[i][k];
+  parallel_for(n, [&](std::ptrdiff_t i) { out[i] = v[i][k]; });
 }
 
 }  // namespace
@@ -231,8 +231,7 @@ void FlowSolver::assemble_momentum() {
   }
   // div(alpha mu (grad u)^T), explicit: sum_f gamma_f (grad u)^T_f . S_f, component k is
   // sum_j (d u_j / d x_k)_f S_j; the face gradients once for all k.
-#pragma omp parallel for schedule(static)
-  for (int f = 0; f < nf; ++f) {
+  parallel_for(nf, [&](int f) {
     const Vec3& s = m.face_area_vectors[f];
     std::array<Vec3, 3> g;
     for (int j = 0; j < dim; ++j) {
@@ -245,7 +244,7 @@ void FlowSolver::assemble_momentum() {
       for (int j = 0; j < dim; ++j) t += g[j][k] * s[j];
       momentum_[k].face_term[f] = t * gamma[f];
     }
-  }
+  });
   for (int k = 0; k < dim; ++k) {
     MomentumComponent& part = momentum_[k];
     LinearSystem& system = part.system;
@@ -254,8 +253,7 @@ void FlowSolver::assemble_momentum() {
     relax(settings_.velocity_relaxation, u, system);
     work.diag[k] = system.diag;
     work.h[k] = system.source;  // without the pressure gradient
-#pragma omp parallel for schedule(static)
-    for (int c = 0; c < nc; ++c) system.source[c] -= m.cell_volumes[c] * work.grad_p_old[c][k];
+    parallel_for(nc, [&](int c) { system.source[c] -= m.cell_volumes[c] * work.grad_p_old[c][k]; });
     part.residual = system.normalised_residual(m, u);
     part.matrix_of_first = k > 0 && same_bits(system.diag, momentum_[0].system.diag);
     if (!part.matrix_of_first) pattern_.fill(system, part.matrix);
@@ -279,8 +277,7 @@ void FlowSolver::solve_momentum(int k, MomentumComponent& part) {
   // H(u*) = b - sum_N a_N u*_N.
   system.multiply_off_diagonal(m, u, part.off);
   std::vector<double>& h = work_.h[k];
-#pragma omp parallel for schedule(static)
-  for (int c = 0; c < nc; ++c) h[c] -= part.off[c];
+  parallel_for(nc, [&](int c) { h[c] -= part.off[c]; });
 }
 
 void FlowSolver::flux_of_hbya(bool transient, double time_step) {
@@ -300,13 +297,12 @@ void FlowSolver::flux_of_hbya(bool transient, double time_step) {
   const CellVectorField& u_prev = work.u_prev;
   const FaceScalarField& flux_prev = work.flux_prev;
   CellVectorField& hbya = work.hbya;
-#pragma omp parallel for schedule(static)
-  for (int c = 0; c < nc; ++c) {
+  parallel_for(nc, [&](int c) {
     for (int k = 0; k < dim; ++k) {
       hbya[c][k] = (work.h[k][c] - (work.diag[k][c] - a[c]) * work.uk[k][c]) / a[c] -
                    (r_au[c] - r_atu[c]) * work.grad_p_old[c][k];
     }
-  }
+  });
 
   // 3. Rhie-Chow face fluxes of HbyA, interpolated with the skewness correction of the
   // velocity: the gradient of u, not of HbyA, so that the rAtU grad p part of HbyA cancels the
@@ -315,13 +311,11 @@ void FlowSolver::flux_of_hbya(bool transient, double time_step) {
   FaceScalarField& phi_hbya = work.phi_hbya;
   std::vector<double>& ddt_coefficient = work.ddt_coefficient;
   if (transient) {
-#pragma omp parallel for schedule(static)
-    for (int c = 0; c < nc; ++c) {
+    parallel_for(nc, [&](int c) {
       ddt_coefficient[c] = work.rho_alpha_old[c] * m.cell_volumes[c] / (time_step * a[c]);
-    }
+    });
   }
-#pragma omp parallel for schedule(static)
-  for (int f = 0; f < ni; ++f) {
+  parallel_for(ni, [&](int f) {
     const Vec3& s = m.face_area_vectors[f];
     const double ra = rho * alpha_f[f];
     double value = ra * dot(interpolate_corrected(m, hbya, grad_u, dim, f), s);
@@ -343,7 +337,7 @@ void FlowSolver::flux_of_hbya(bool transient, double time_step) {
       value += ra * c_f * coupling * correction;
     }
     phi_hbya[f] = value;
-  }
+  });
   for (std::size_t p = 0; p < boundaries_.size(); ++p) {
     const mesh::Patch& patch = m.patches[p];
     const bool fixed_p = boundaries_[p]->fixes_pressure();
@@ -361,10 +355,9 @@ void FlowSolver::flux_of_hbya(bool transient, double time_step) {
   std::ranges::fill(divergence, 0.0);
   detail::gather_antisymmetric(m, phi_hbya, divergence);
   if (transient) {
-#pragma omp parallel for schedule(static)
-    for (int c = 0; c < nc; ++c) {
+    parallel_for(nc, [&](int c) {
       divergence[c] += m.cell_volumes[c] * (work.rho_alpha[c] - work.rho_alpha_old[c]) / time_step;
-    }
+    });
   }
 }
 
@@ -384,15 +377,13 @@ FlowIterationReport FlowSolver::iterate(double time_step) {
   interpolate(m, alpha_old_, work.alpha_old_f);
   const FaceScalarField& alpha_f = work.alpha_f;
   FaceScalarField& gamma = work.gamma;
-#pragma omp parallel for schedule(static)
-  for (int f = 0; f < nf; ++f) gamma[f] = alpha_f[f] * mu_eff_[f];
+  parallel_for(nf, [&](int f) { gamma[f] = alpha_f[f] * mu_eff_[f]; });
   CellScalarField& rho_alpha = work.rho_alpha;
   CellScalarField& rho_alpha_old = work.rho_alpha_old;
-#pragma omp parallel for schedule(static)
-  for (int c = 0; c < nc; ++c) {
+  parallel_for(nc, [&](int c) {
     rho_alpha[c] = rho * alpha_[c];
     rho_alpha_old[c] = rho * alpha_old_[c];
-  }
+  });
 
   // Gradients of the old iterate.
   std::array<CellScalarField, 3>& uk = work.uk;
@@ -423,21 +414,19 @@ FlowIterationReport FlowSolver::iterate(double time_step) {
   std::vector<double>& r_atu = work.r_atu;
   std::ranges::fill(sum_off, 0.0);
   detail::gather_internal_sides(m, momentum_[0].system.upper, momentum_[0].system.lower, sum_off);
-#pragma omp parallel for schedule(static)
-  for (int c = 0; c < nc; ++c) {
+  parallel_for(nc, [&](int c) {
     a[c] = 0.0;
     for (int k = 0; k < dim; ++k) a[c] += diag[k][c] / dim;
     r_au[c] = m.cell_volumes[c] / a[c];
     const double a_t = a[c] + sum_off[c];  // a_P - sum |a_N| (the a_N are negative)
     r_atu[c] = a_t > 1e-12 * a[c] ? m.cell_volumes[c] / a_t : r_au[c];
-  }
+  });
 
   // The pressure equation's matrix, Laplacian coefficient alpha_f rho rAtU_f, assembled with
   // the pressure of the start of the iteration (grad_p_old) for the first corrector.
   FaceScalarField& gamma_p = work.gamma_p;
   interpolate(m, r_atu, gamma_p);
-#pragma omp parallel for schedule(static)
-  for (int f = 0; f < nf; ++f) gamma_p[f] *= rho * alpha_f[f];
+  parallel_for(nf, [&](int f) { gamma_p[f] *= rho * alpha_f[f]; });
   LinearSystem& system = work.system;
   CellVectorField& grad_p = work.grad_p;
   grad_p = grad_p_old;
@@ -470,20 +459,33 @@ FlowIterationReport FlowSolver::iterate(double time_step) {
     }
     flux_of_hbya(transient, time_step);
   };
-#pragma omp parallel sections num_threads(std::min(2, omp_get_max_threads()))
-  {
-#pragma omp section
+  // The two side by side, each one's exception kept (none may leave a parallel region); on
+  // one thread in the same order (core/parallel.hpp).
+  const auto prepare_kept = [&] {
     try {
       pressure_solver_->prepare(matrix_, "pressure");
     } catch (...) {
       prepare_failure = std::current_exception();
     }
-#pragma omp section
+  };
+  const auto predict_kept = [&] {
     try {
       predict();
     } catch (...) {
       predict_failure = std::current_exception();
     }
+  };
+  if (team_would_share()) {
+#pragma omp parallel sections num_threads(2)
+    {
+#pragma omp section
+      prepare_kept();
+#pragma omp section
+      predict_kept();
+    }
+  } else {
+    prepare_kept();
+    predict_kept();
   }
   if (predict_failure) std::rethrow_exception(predict_failure);
   if (prepare_failure) std::rethrow_exception(prepare_failure);
@@ -496,8 +498,7 @@ FlowIterationReport FlowSolver::iterate(double time_step) {
       pressure_gradient_->compute(p_, pressure_bc_.face_values(m, p_), grad_p);
       assemble_pressure();
     }
-#pragma omp parallel for schedule(static)
-    for (int c = 0; c < nc; ++c) system.source[c] -= divergence[c];
+    parallel_for(nc, [&](int c) { system.source[c] -= divergence[c]; });
     if (corrector == 0) report.pressure_residual = system.normalised_residual(m, p_);
     work.x = Eigen::Map<const Vector>(p_.data(), nc);
     work.b = Eigen::Map<const Vector>(system.source.data(), nc);
@@ -513,8 +514,7 @@ FlowIterationReport FlowSolver::iterate(double time_step) {
   // last assembly), so that the cell balances are the pressure equation's residual.
   FaceScalarField& pressure_flux = work.pressure_flux;
   diffusive_flux(m, gamma_p, pressure_bc_, p_, grad_p, pressure_flux);
-#pragma omp parallel for schedule(static)
-  for (int f = 0; f < nf; ++f) flux_[f] = phi_hbya[f] - pressure_flux[f];
+  parallel_for(nf, [&](int f) { flux_[f] = phi_hbya[f] - pressure_flux[f]; });
 
   if (settings_.pressure_relaxation < 1.0) {
     for (int c = 0; c < nc; ++c) {
@@ -525,10 +525,9 @@ FlowIterationReport FlowSolver::iterate(double time_step) {
   // 5. Velocity correction.
   CellVectorField& grad_p_new = work.grad_p_new;
   pressure_gradient_->compute(p_, pressure_bc_.face_values(m, p_), grad_p_new);
-#pragma omp parallel for schedule(static)
-  for (int c = 0; c < nc; ++c) {
+  parallel_for(nc, [&](int c) {
     for (int k = 0; k < dim; ++k) u_[c][k] = hbya[c][k] - r_atu[c] * grad_p_new[c][k];
-  }
+  });
   report.continuity_error = continuity_error();
   report_ = report;
   return report;

@@ -9,6 +9,7 @@
 
 #include "cfd/scalar_transport.hpp"
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 
 namespace ember::cfd {
 
@@ -242,14 +243,13 @@ class KEpsilon final : public TurbulenceModel {
     std::array<CellVectorField, 3>& grad = work.grad;
     flow.velocity_gradient(grad);
     CellScalarField& production = work.production;
-#pragma omp parallel for schedule(static)
-    for (int i = 0; i < nc; ++i) {
+    parallel_for(nc, [&](int i) {
       const std::array<Vec3, 3> g{grad[0][i], grad[1][i], dim > 2 ? grad[2][i] : Vec3{}};
       const double per_mu_t = production_per_turbulent_viscosity(g, dim, kato_launder_);
       // Production limiter (Menter 1994): G_k <= 10 rho eps, so that an impulsive start or
       // the shear between packed and open cells of a bed cannot run k away.
       production[i] = std::min(mu_t_[i] * per_mu_t, settings_.production_limit * rho * eps[i]);
-    }
+    });
     // Wall cells: G_k from the wall shear and eps fixed, averaged over the cell's wall faces.
     std::vector<double>& wall_g = work.wall_g;
     std::vector<double>& wall_eps = work.wall_eps;
@@ -280,11 +280,10 @@ class KEpsilon final : public TurbulenceModel {
     interpolate(m, mu_t_, mu_t_f);
     CellScalarField& rho_alpha = work.rho_alpha;
     CellScalarField& rho_alpha_old = work.rho_alpha_old;
-#pragma omp parallel for schedule(static)
-    for (int i = 0; i < nc; ++i) {
+    parallel_for(nc, [&](int i) {
       rho_alpha[i] = rho * alpha[i];
       rho_alpha_old[i] = rho * flow.void_fraction_old()[i];
-    }
+    });
     ScalarEquationTerms terms;
     terms.mass_flux = flow.mass_flux();
     terms.time_step = time_step;
@@ -294,15 +293,13 @@ class KEpsilon final : public TurbulenceModel {
 
     // Eq. 21: S = alpha G_k - alpha rho (eps/k) k, the sink implicit in k (Patankar Sec. 7.2).
     FaceScalarField& gamma = work.gamma;
-#pragma omp parallel for schedule(static)
-    for (int f = 0; f < m.n_faces(); ++f) gamma[f] = alpha_f[f] * (mu + mu_t_f[f] / c.sigma_k);
+    parallel_for(m.n_faces(), [&](int f) { gamma[f] = alpha_f[f] * (mu + mu_t_f[f] / c.sigma_k); });
     CellScalarField& s_e = work.s_e;
     CellScalarField& s_i = work.s_i;
-#pragma omp parallel for schedule(static)
-    for (int i = 0; i < nc; ++i) {
+    parallel_for(nc, [&](int i) {
       s_e[i] = alpha[i] * production[i];
       s_i[i] = alpha[i] * rho * eps[i] / k[i];
-    }
+    });
     terms.diffusivity = gamma;
     terms.source_explicit = s_e;
     terms.source_implicit = s_i;
@@ -311,10 +308,9 @@ class KEpsilon final : public TurbulenceModel {
     // Eq. 22: S = alpha (eps/k) c1 G_k - alpha c2 rho (eps/k) eps. Wall cells are fixed by a
     // large source pair (Patankar Sec. 7.2's "fixed value in a cell"), scaled on the cell's
     // own coefficients so the system stays well conditioned.
-#pragma omp parallel for schedule(static)
-    for (int f = 0; f < m.n_faces(); ++f) gamma[f] = alpha_f[f] * (mu + mu_t_f[f] / c.sigma_eps);
-#pragma omp parallel for schedule(static)
-    for (int i = 0; i < nc; ++i) {
+    parallel_for(m.n_faces(),
+                 [&](int f) { gamma[f] = alpha_f[f] * (mu + mu_t_f[f] / c.sigma_eps); });
+    parallel_for(nc, [&](int i) {
       const double ratio = eps[i] / k[i];
       s_e[i] = alpha[i] * c.c1 * ratio * production[i];
       s_i[i] = alpha[i] * c.c2 * rho * ratio;
@@ -323,22 +319,20 @@ class KEpsilon final : public TurbulenceModel {
         s_i[i] = big;
         s_e[i] = big * wall_eps[i];
       }
-    }
+    });
     eps_.iterate(terms);
 
-#pragma omp parallel for schedule(static)
-    for (int i = 0; i < nc; ++i) {
+    parallel_for(nc, [&](int i) {
       k[i] = std::max(k[i], settings_.k_min);
       eps[i] = std::max(eps[i], settings_.epsilon_min);
-    }
+    });
     update_viscosity();
 
     // mu_eff on the faces; wall faces get the wall-function viscosity.
     FaceScalarField& mu_eff = flow.effective_viscosity();
     FaceScalarField& mu_t_new = work.mu_t_f;  // free again: the new mu_t on the faces
     interpolate(m, mu_t_, mu_t_new);
-#pragma omp parallel for schedule(static)
-    for (int f = 0; f < m.n_faces(); ++f) mu_eff[f] = mu + mu_t_new[f];
+    parallel_for(m.n_faces(), [&](int f) { mu_eff[f] = mu + mu_t_new[f]; });
     for (const WallFace& w : walls_) {
       const double y_plus = rho * cmu25 * std::sqrt(k[w.cell]) * w.y / mu;
       mu_eff[w.face] = wall_function_viscosity(mu, y_plus, c.kappa, c.e);
@@ -372,13 +366,12 @@ class KEpsilon final : public TurbulenceModel {
  private:
   void update_viscosity() {
     const double c_mu = settings_.constants.c_mu;
-#pragma omp parallel for schedule(static)
-    for (int i = 0; i < mesh_->n_cells(); ++i) {
+    parallel_for(mesh_->n_cells(), [&](int i) {
       const double kk = k_.values()[i];
       // Bounded by viscosity_ratio_limit * mu (as commercial codes do, 1e5 by default).
       mu_t_[i] = std::min(fluid_.density * c_mu * kk * kk / eps_.values()[i],
                           settings_.viscosity_ratio_limit * fluid_.viscosity);
-    }
+    });
   }
 
   // correct()'s fields, kept from one step to the next (no allocation in the time loop).
