@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 
 namespace ember::dem {
 namespace {
@@ -910,107 +911,116 @@ bool DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step,
     // call takes the rest (next_band_).
     const std::size_t first = next_band_;
     std::atomic<std::size_t> next{first};
-#pragma omp parallel if (n >= kThreadedMin) reduction(+ : pp_contacts)
-    for (bool done_one = progressed;; done_one = true) {
-      if (done_one && stop_requested(stop)) break;
-      const std::size_t hb = next.fetch_add(1, std::memory_order_relaxed);
-      if (hb >= half) break;
-      const std::size_t band = 2 * hb + parity;
-      // The constants of the last pair (m*, I_r and the damping), kept while the pairs have the
-      // same masses and inertias (in a bed of one bead size, all of them): two square roots and
-      // three divisions a contact saved, the result the same to the bit.
-      std::array<double, 4> cached_pair{-1.0, -1.0, -1.0, -1.0};
-      ContactInput cached = one_kind_pair;
-      ContactBatch batch;
-      ContactDamping eta = one_kind_eta;
-      // 2. and 3. for the pairs gathered so far.
-      const auto run_batch = [&] {
-        pp_contacts += batch.size;
-        // 2. The law for all of them at once (no dependence between contacts: vector code).
-        if (one_kind) {
-          contact_batch<true>(law, batch, one_kind_pair, one_kind_eta, dt, two_k_pp);
-        } else {
-          contact_batch<false>(law, batch, one_kind_pair, one_kind_eta, dt, two_k_pp);
-        }
-        // 3. Their loads on both bodies and their histories, in the loop's order: every
-        // particle's sums come in the order they did contact by contact.
-        for (std::uint32_t c = 0; c < batch.size; ++c) {
-          const std::uint32_t k = batch.entry[c];
-          nbr_tx_[k] = batch.tx[c];
-          nbr_ty_[k] = batch.ty[c];
-          nbr_roll_[k] = batch.roll[c];
-          Load& own = load[batch.i[c]];
-          own.fx += batch.fx[c];
-          own.fy += batch.fy[c];
-          own.torque += batch.torque_a[c];
-          own.heat += batch.heat[c];
-          Load& other = load[batch.j[c]];
-          other.fx -= batch.fx[c];
-          other.fy -= batch.fy[c];
-          other.torque += batch.torque_b[c];
-          other.heat -= batch.heat[c];
-        }
-        batch.size = 0;
-      };
-      // 1. The touching pairs, in the loop's order (particle, then list entry), with what the
-      // law needs of them, gathered into the batch; the others forget their history.
-      for (std::uint32_t i = band_start_[band]; i < band_start_[band + 1]; ++i) {
-        const PackedParticle& a = pk[i];
-        for (std::uint32_t k = nbr_offsets_[i]; k < nbr_offsets_[i + 1]; ++k) {
-          const std::uint32_t j = nbr_partner_[k];
-          const PackedParticle& b = pk[j];
-          const double dx = b.x - a.x;
-          const double dy = b.y - a.y;
-          const double d2 = dot(Vec2{{dx, dy}}, Vec2{{dx, dy}});
-          const double rsum = a.radius + b.radius;
-          if (d2 >= rsum * rsum) {
-            // Not touching: forget the history (written only when there is one to forget).
-            if (nbr_tx_[k] != 0 || nbr_ty_[k] != 0 || nbr_roll_[k] != 0) {
-              nbr_tx_[k] = nbr_ty_[k] = nbr_roll_[k] = 0;
-            }
-            continue;
+    // Each thread of the team takes bands until none is left (inline where the team would be
+    // one thread: core/parallel.hpp).
+    const auto take_bands = [&](std::int64_t& contacts) {
+      for (bool done_one = progressed;; done_one = true) {
+        if (done_one && stop_requested(stop)) break;
+        const std::size_t hb = next.fetch_add(1, std::memory_order_relaxed);
+        if (hb >= half) break;
+        const std::size_t band = 2 * hb + parity;
+        // The constants of the last pair (m*, I_r and the damping), kept while the pairs have the
+        // same masses and inertias (in a bed of one bead size, all of them): two square roots and
+        // three divisions a contact saved, the result the same to the bit.
+        std::array<double, 4> cached_pair{-1.0, -1.0, -1.0, -1.0};
+        ContactInput cached = one_kind_pair;
+        ContactBatch batch;
+        ContactDamping eta = one_kind_eta;
+        // 2. and 3. for the pairs gathered so far.
+        const auto run_batch = [&] {
+          contacts += batch.size;
+          // 2. The law for all of them at once (no dependence between contacts: vector code).
+          if (one_kind) {
+            contact_batch<true>(law, batch, one_kind_pair, one_kind_eta, dt, two_k_pp);
+          } else {
+            contact_batch<false>(law, batch, one_kind_pair, one_kind_eta, dt, two_k_pp);
           }
-          if (batch.size == ContactBatch::kCapacity) run_batch();
-          const std::uint32_t c = batch.size++;
-          batch.i[c] = i;
-          batch.j[c] = j;
-          batch.entry[c] = k;
-          batch.dx[c] = dx;
-          batch.dy[c] = dy;
-          batch.d2[c] = d2;
-          batch.ra[c] = a.radius;
-          batch.rb[c] = b.radius;
-          batch.vax[c] = a.vx;
-          batch.vay[c] = a.vy;
-          batch.wa[c] = a.omega;
-          batch.vbx[c] = b.vx;
-          batch.vby[c] = b.vy;
-          batch.wb[c] = b.omega;
-          batch.dtemp[c] = b.temperature - a.temperature;
-          batch.tx[c] = nbr_tx_[k];
-          batch.ty[c] = nbr_ty_[k];
-          batch.roll[c] = nbr_roll_[k];
-          if (!one_kind) {
-            // The bodies' inertias about the contact point, needed only for rolling resistance.
-            const double ii =
-                rolling ? inertia_about_surface(p_.inertia[i], a.mass, a.radius) : 0.0;
-            const double ij =
-                rolling ? inertia_about_surface(p_.inertia[j], b.mass, b.radius) : 0.0;
-            const std::array<double, 4> pair{a.mass, b.mass, ii, ij};
-            if (pair != cached_pair) {
-              cached = pair_constants(a.mass, b.mass, ii, ij, rolling);
-              eta = law.damping(cached);
-              cached_pair = pair;
+          // 3. Their loads on both bodies and their histories, in the loop's order: every
+          // particle's sums come in the order they did contact by contact.
+          for (std::uint32_t c = 0; c < batch.size; ++c) {
+            const std::uint32_t k = batch.entry[c];
+            nbr_tx_[k] = batch.tx[c];
+            nbr_ty_[k] = batch.ty[c];
+            nbr_roll_[k] = batch.roll[c];
+            Load& own = load[batch.i[c]];
+            own.fx += batch.fx[c];
+            own.fy += batch.fy[c];
+            own.torque += batch.torque_a[c];
+            own.heat += batch.heat[c];
+            Load& other = load[batch.j[c]];
+            other.fx -= batch.fx[c];
+            other.fy -= batch.fy[c];
+            other.torque += batch.torque_b[c];
+            other.heat -= batch.heat[c];
+          }
+          batch.size = 0;
+        };
+        // 1. The touching pairs, in the loop's order (particle, then list entry), with what the
+        // law needs of them, gathered into the batch; the others forget their history.
+        for (std::uint32_t i = band_start_[band]; i < band_start_[band + 1]; ++i) {
+          const PackedParticle& a = pk[i];
+          for (std::uint32_t k = nbr_offsets_[i]; k < nbr_offsets_[i + 1]; ++k) {
+            const std::uint32_t j = nbr_partner_[k];
+            const PackedParticle& b = pk[j];
+            const double dx = b.x - a.x;
+            const double dy = b.y - a.y;
+            const double d2 = dot(Vec2{{dx, dy}}, Vec2{{dx, dy}});
+            const double rsum = a.radius + b.radius;
+            if (d2 >= rsum * rsum) {
+              // Not touching: forget the history (written only when there is one to forget).
+              if (nbr_tx_[k] != 0 || nbr_ty_[k] != 0 || nbr_roll_[k] != 0) {
+                nbr_tx_[k] = nbr_ty_[k] = nbr_roll_[k] = 0;
+              }
+              continue;
             }
-            batch.effective_mass[c] = cached.effective_mass;
-            batch.rolling_inertia[c] = cached.rolling_inertia;
-            batch.eta_n[c] = eta.normal;
-            batch.eta_t[c] = eta.tangential;
-            batch.eta_r[c] = eta.rolling;
+            if (batch.size == ContactBatch::kCapacity) run_batch();
+            const std::uint32_t c = batch.size++;
+            batch.i[c] = i;
+            batch.j[c] = j;
+            batch.entry[c] = k;
+            batch.dx[c] = dx;
+            batch.dy[c] = dy;
+            batch.d2[c] = d2;
+            batch.ra[c] = a.radius;
+            batch.rb[c] = b.radius;
+            batch.vax[c] = a.vx;
+            batch.vay[c] = a.vy;
+            batch.wa[c] = a.omega;
+            batch.vbx[c] = b.vx;
+            batch.vby[c] = b.vy;
+            batch.wb[c] = b.omega;
+            batch.dtemp[c] = b.temperature - a.temperature;
+            batch.tx[c] = nbr_tx_[k];
+            batch.ty[c] = nbr_ty_[k];
+            batch.roll[c] = nbr_roll_[k];
+            if (!one_kind) {
+              // The bodies' inertias about the contact point, needed only for rolling resistance.
+              const double ii =
+                  rolling ? inertia_about_surface(p_.inertia[i], a.mass, a.radius) : 0.0;
+              const double ij =
+                  rolling ? inertia_about_surface(p_.inertia[j], b.mass, b.radius) : 0.0;
+              const std::array<double, 4> pair{a.mass, b.mass, ii, ij};
+              if (pair != cached_pair) {
+                cached = pair_constants(a.mass, b.mass, ii, ij, rolling);
+                eta = law.damping(cached);
+                cached_pair = pair;
+              }
+              batch.effective_mass[c] = cached.effective_mass;
+              batch.rolling_inertia[c] = cached.rolling_inertia;
+              batch.eta_n[c] = eta.normal;
+              batch.eta_t[c] = eta.tangential;
+              batch.eta_r[c] = eta.rolling;
+            }
           }
         }
+        run_batch();
       }
-      run_batch();
+    };
+    if (n >= kThreadedMin && team_would_share()) {
+#pragma omp parallel reduction(+ : pp_contacts)
+      take_bands(pp_contacts);
+    } else {
+      take_bands(pp_contacts);
     }
     pair_contacts_ += pp_contacts;
     next_band_ = std::min(next.load(), half);
@@ -1024,8 +1034,7 @@ bool DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step,
   // The walls first, for the particles with a wall feature in reach (most have none): their
   // loads added to the pair loop's, in the order the one loop over particles added them.
   const auto nw = static_cast<std::ptrdiff_t>(wall_particles_.size());
-#pragma omp parallel for schedule(static) if (n >= kThreadedMin) reduction(+ : pw_contacts)
-  for (std::ptrdiff_t w = 0; w < nw; ++w) {
+  const auto wall_loads = [&](std::ptrdiff_t w, std::int64_t& contacts) {
     const std::uint32_t i = wall_particles_[w];
     const PackedParticle& a = pk[i];
     Vec2 f{{load[i].fx, load[i].fy}};
@@ -1089,7 +1098,7 @@ bool DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step,
         wall_tx_[k] = wall_ty_[k] = wall_roll_[k] = wall_heat_[k] = 0;
         continue;
       }
-      ++pw_contacts;
+      ++contacts;
       const double d2 = dot(d, d);
       const double dist = std::sqrt(d2);
       const Vec2 nrm = (1.0 / dist) * d;
@@ -1117,6 +1126,12 @@ bool DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step,
     }
 
     load[i] = {f[0], f[1], torque, heat};
+  };
+  if (n >= kThreadedMin && team_would_share()) {
+#pragma omp parallel for schedule(static) reduction(+ : pw_contacts)
+    for (std::ptrdiff_t w = 0; w < nw; ++w) wall_loads(w, pw_contacts);
+  } else {
+    for (std::ptrdiff_t w = 0; w < nw; ++w) wall_loads(w, pw_contacts);
   }
 
   // Then gravity, the external loads and the end of the step, particle by particle.
