@@ -150,14 +150,14 @@ struct Drift {
   double *x, *y, *vx, *vy, *omega;
 };
 
-// The first half kick of velocity Verlet and the drift for particles [0, n) (held ones stay),
+// The first half kick of velocity Verlet and the drift for particles [begin, end) (held ones stay),
 // the pair loop's copy of each particle (`packed`, made while its motion is in registers: a
 // helper reading the arrays back cost 1-1.5% of the DEM) and its zeroed load record. Returns
 // the largest squared displacement since the last rebuild and whether the particles are all
 // of the first one's kind (mass, inertia, radius). Vector code, as end_of_step.
 template <bool Held, typename Packed, typename LoadRecord>
-void half_kick_and_drift(std::ptrdiff_t n, const Drift& a, double dt, Packed* packed,
-                         LoadRecord* load, double& max_d2, bool& one_kind) {
+void half_kick_and_drift(std::ptrdiff_t begin, std::ptrdiff_t end, const Drift& a, double dt,
+                         Packed* packed, LoadRecord* load, double& max_d2, bool& one_kind) {
   // The arrays as local pointers: read through `a` inside the loop they are loaded again after
   // every store (gcc cannot tell that a store leaves them alone), and the loop stays scalar.
   const double* mass = a.mass;
@@ -175,15 +175,13 @@ void half_kick_and_drift(std::ptrdiff_t n, const Drift& a, double dt, Packed* pa
   double* vx = a.vx;
   double* vy = a.vy;
   double* omega = a.omega;
-  const double m0 = n > 0 ? mass[0] : 0, inertia0 = n > 0 ? inertia[0] : 0;
-  const double r0 = n > 0 ? radius[0] : 0;
+  const bool any = end > begin;  // the kind of particle 0, read only when there is one
+  const double m0 = any ? mass[0] : 0, inertia0 = any ? inertia[0] : 0;
+  const double r0 = any ? radius[0] : 0;
   double largest = 0;
   int other_kinds = 0;
-  // clang-format off
-#pragma omp parallel for simd schedule(static) if (n >= kThreadedMin) \
-    reduction(max : largest) reduction(| : other_kinds)
-  // clang-format on
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
+#pragma omp simd reduction(max : largest) reduction(| : other_kinds)
+  for (std::ptrdiff_t i = begin; i < end; ++i) {
     const double h = 0.5 * dt / mass[i];
     double vx_new = vx[i] + h * force_x[i];
     double vy_new = vy[i] + h * force_y[i];
@@ -225,10 +223,10 @@ struct EndOfStep {
 
 // Gravity and the loads from the gas added to the contacts' (Eq. 1), then, with Kick, the
 // second half kick of velocity Verlet and explicit Euler for Eq. 13 (held particles too), for
-// particles [0, n). Vector code: the arrays are distinct, a held particle is a select.
+// particles [begin, end). Vector code: the arrays are distinct, a held particle is a select.
 template <bool Kick, bool Held, typename LoadRecord>
-void end_of_step(std::ptrdiff_t n, const LoadRecord* load, const EndOfStep& a, double dt,
-                 const Vec2& g) {
+void end_of_step(std::ptrdiff_t begin, std::ptrdiff_t end, const LoadRecord* load,
+                 const EndOfStep& a, double dt, const Vec2& g) {
   // The arrays as local pointers, as in half_kick_and_drift (or the loop stays scalar).
   const double* mass = a.mass;
   const double* inertia = a.inertia;
@@ -246,8 +244,8 @@ void end_of_step(std::ptrdiff_t n, const LoadRecord* load, const EndOfStep& a, d
   double* vy = a.vy;
   double* omega = a.omega;
   const double gx = g[0], gy = g[1];
-#pragma omp parallel for simd schedule(static) if (n >= kThreadedMin)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
+#pragma omp simd
+  for (std::ptrdiff_t i = begin; i < end; ++i) {
     const double torque = load[i].torque, heat = load[i].heat;
     const double fx = load[i].fx + mass[i] * gx + external_x[i];
     const double fy = load[i].fy + mass[i] * gy + external_y[i];
@@ -533,10 +531,24 @@ void DemSolver::drift() {
                      w};
   double max_d2 = 0;
   bool one_kind = true;
-  if (any_frozen) {
-    half_kick_and_drift<true>(n, arrays, dt, packed_.data(), load_.data(), max_d2, one_kind);
+  const auto kick_and_drift = [&](std::ptrdiff_t begin, std::ptrdiff_t end, double& d2,
+                                  bool& kind) {
+    if (any_frozen) {
+      half_kick_and_drift<true>(begin, end, arrays, dt, packed_.data(), load_.data(), d2, kind);
+    } else {
+      half_kick_and_drift<false>(begin, end, arrays, dt, packed_.data(), load_.data(), d2, kind);
+    }
+  };
+  // A range of particles per thread of the team (each particle's arithmetic its own: any split
+  // gives the same bits), or all inline where the team would be one thread (core/parallel.hpp).
+  if (n >= kThreadedMin && team_would_share()) {
+#pragma omp parallel reduction(max : max_d2) reduction(&& : one_kind)
+    {
+      const std::ptrdiff_t t = omp_get_thread_num(), nt = omp_get_num_threads();
+      kick_and_drift(n * t / nt, n * (t + 1) / nt, max_d2, one_kind);
+    }
   } else {
-    half_kick_and_drift<false>(n, arrays, dt, packed_.data(), load_.data(), max_d2, one_kind);
+    kick_and_drift(0, n, max_d2, one_kind);
   }
   packed_current_ = true;
   one_pair_kind_ = one_kind;
@@ -1150,12 +1162,23 @@ bool DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step,
                          p_.v[0].data(),
                          p_.v[1].data(),
                          p_.omega.data()};
-  if (!finish_step) {
-    end_of_step<false, false>(n, load, arrays, dt, g);
-  } else if (any_frozen) {
-    end_of_step<true, true>(n, load, arrays, dt, g);
+  const auto finish = [&](std::ptrdiff_t begin, std::ptrdiff_t end) {
+    if (!finish_step) {
+      end_of_step<false, false>(begin, end, load, arrays, dt, g);
+    } else if (any_frozen) {
+      end_of_step<true, true>(begin, end, load, arrays, dt, g);
+    } else {
+      end_of_step<true, false>(begin, end, load, arrays, dt, g);
+    }
+  };
+  if (n >= kThreadedMin && team_would_share()) {  // as the kick and drift
+#pragma omp parallel
+    {
+      const std::ptrdiff_t t = omp_get_thread_num(), nt = omp_get_num_threads();
+      finish(n * t / nt, n * (t + 1) / nt);
+    }
   } else {
-    end_of_step<true, false>(n, load, arrays, dt, g);
+    finish(0, n);
   }
 
   // Heat from each wall, summed in particle order (deterministic).
