@@ -315,29 +315,31 @@ void FlowSolver::flux_of_hbya(bool transient, double time_step) {
       ddt_coefficient[c] = work.rho_alpha_old[c] * m.cell_volumes[c] / (time_step * a[c]);
     });
   }
-  parallel_for(ni, [&](int f) {
-    const Vec3& s = m.face_area_vectors[f];
-    const double ra = rho * alpha_f[f];
-    double value = ra * dot(interpolate_corrected(m, hbya, grad_u, dim, f), s);
-    // Majumdar (1988): the converged flux must not depend on the relaxation factor.
-    if (lambda < 1.0) {
-      value += (1.0 - lambda) *
-               (flux_prev[f] - ra * dot(interpolate_corrected(m, u_prev, grad_u, dim, f), s));
-    }
-    if (transient) {
-      const double w = m.face_weights[f];
-      const double c_f =
-          w * ddt_coefficient[m.owner[f]] + (1.0 - w) * ddt_coefficient[m.neighbour[f]];
-      const double u_old_n = flux_old_[f] / (rho * alpha_old_f[f]);
-      const double correction = u_old_n - dot(interpolate_vector(m, u_old_, f), s);
-      // Limited as OpenFOAM's ddtCouplingCoeff: where the old face flux and the old cell
-      // velocities disagree strongly, the correction would decouple them at small steps.
-      const double coupling =
-          1.0 - std::min(std::abs(correction) / (std::abs(u_old_n) + 1e-300), 1.0);
-      value += ra * c_f * coupling * correction;
-    }
-    phi_hbya[f] = value;
-  });
+  // Inlined at both of parallel_for's loops (gcc would call it per face: a face is some 30 ns).
+  parallel_for(
+      ni, [&](int f) __attribute__((always_inline)) {
+        const Vec3& s = m.face_area_vectors[f];
+        const double ra = rho * alpha_f[f];
+        double value = ra * dot(interpolate_corrected(m, hbya, grad_u, dim, f), s);
+        // Majumdar (1988): the converged flux must not depend on the relaxation factor.
+        if (lambda < 1.0) {
+          value += (1.0 - lambda) *
+                   (flux_prev[f] - ra * dot(interpolate_corrected(m, u_prev, grad_u, dim, f), s));
+        }
+        if (transient) {
+          const double w = m.face_weights[f];
+          const double c_f =
+              w * ddt_coefficient[m.owner[f]] + (1.0 - w) * ddt_coefficient[m.neighbour[f]];
+          const double u_old_n = flux_old_[f] / (rho * alpha_old_f[f]);
+          const double correction = u_old_n - dot(interpolate_vector(m, u_old_, f), s);
+          // Limited as OpenFOAM's ddtCouplingCoeff: where the old face flux and the old cell
+          // velocities disagree strongly, the correction would decouple them at small steps.
+          const double coupling =
+              1.0 - std::min(std::abs(correction) / (std::abs(u_old_n) + 1e-300), 1.0);
+          value += ra * c_f * coupling * correction;
+        }
+        phi_hbya[f] = value;
+      });
   for (std::size_t p = 0; p < boundaries_.size(); ++p) {
     const mesh::Patch& patch = m.patches[p];
     const bool fixed_p = boundaries_[p]->fixes_pressure();
