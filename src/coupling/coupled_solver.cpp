@@ -275,7 +275,9 @@ void CoupledSolver::smooth_gas_temperature() {
 
 void CoupledSolver::finish_gas_sources() {
   const auto nc = static_cast<std::size_t>(mesh_->n_cells());
-  if (const CellSmoothing* smoothing = void_fraction_.smoothing()) smooth_sources(*smoothing);
+  const CellSmoothing* smoothing = void_fraction_.smoothing();
+  if (smoothing && !sources_smoothed_) smooth_sources(*smoothing, false);
+  sources_smoothed_ = false;
   // The heat reaches the gas explicitly, at T^n (so the first law holds to round-off): stable
   // while a cell's gas takes longer than a step to reach its particles' temperature,
   // K dt / (alpha rho_f c_f) < 1 with K = sum w h A / V.
@@ -319,7 +321,7 @@ void CoupledSolver::finish_gas_sources() {
 // exchanges at its own temperature, Q = (h A T_p)~ - (h A)~ T. The smoothing's operator M is
 // symmetric, so sum_c V (h A)~ T^n = sum_c V (h A) T~^n: at T^n the gas gets exactly minus the
 // heat the particles get from the smoothed temperature T~ they see.
-void CoupledSolver::smooth_sources(const CellSmoothing& smoothing) {
+void CoupledSolver::smooth_sources(const CellSmoothing& smoothing, bool two_threads) {
   const auto nc = static_cast<std::size_t>(mesh_->n_cells());
   for (auto& s : net_force_) s.resize(nc);
   for (std::size_t c = 0; c < nc; ++c) {
@@ -340,7 +342,19 @@ void CoupledSolver::smooth_sources(const CellSmoothing& smoothing) {
     }
     const std::array<std::span<double>, 4> fields{net_force_[0], net_force_[1], sources_.heat,
                                                   sources_.heat_conductance};
-    smoothing.smooth(fields, smoothing_work_);
+    if (two_threads) {
+      // The force on one thread, the heat on the other (each field's solve is the same alone
+      // or beside others, smoothing.hpp); neither throws, the fields being the cells' length.
+#pragma omp parallel sections num_threads(2)
+      {
+#pragma omp section
+        smoothing.smooth(std::span(fields).first(2), smoothing_work_);
+#pragma omp section
+        smoothing.smooth(std::span(fields).last(2), heat_smoothing_work_);
+      }
+    } else {
+      smoothing.smooth(fields, smoothing_work_);
+    }
     const std::vector<double>& t = gas_temperature();
     for (std::size_t c = 0; c < nc; ++c) {
       sources_.heat[c] -= sources_.heat_conductance[c] * (t[c] - t_ref);
@@ -458,6 +472,14 @@ void CoupledSolver::step() {
   seconds_.exchange += clock.seconds();
   clock.restart();
   const int threads = omp_get_max_threads();
+  if (threads >= 2 && energy_ && void_fraction_.smoothing()) {
+    // The exchange's sources smoothed here on both threads, not on the gas's alone beside the
+    // DEM (finish_gas_sources): the gas's part is the longer one.
+    smooth_sources(*void_fraction_.smoothing(), true);
+    sources_smoothed_ = true;
+    seconds_.gas_sources += clock.seconds();
+    clock.restart();
+  }
   if (threads < 2) {
     Stopwatch part_clock;
     advance_particles(0, nullptr);

@@ -205,7 +205,8 @@ class CoupledSolver {
   // The gas's side of the exchange, beside the DEM: the cell sources smoothed, checked and
   // loaded into the gas solvers, ahead of step 4.
   void finish_gas_sources();
-  void smooth_sources(const CellSmoothing& smoothing);
+  // With two_threads, the force and the heat side by side on a team of two.
+  void smooth_sources(const CellSmoothing& smoothing, bool two_threads);
   // Step 3 from sub-step `done` on; once *stop is set it stops before a sub-step or between two
   // parts of one (DemSolver::step). Returns the sub-steps done (dem_steps when complete); an
   // unfinished one is finished by the next call.
@@ -245,7 +246,9 @@ class CoupledSolver {
   // The smoothing's work space for the gas temperature and the source fields (the solids
   // fraction's is the void fraction's own: the two may be smoothed at once).
   CellSmoothing::Work smoothing_work_;
-  double heat_exchange_number_ = 0;                     // of the last exchange
+  CellSmoothing::Work heat_smoothing_work_;  // the heat's, beside the force's (smooth_sources)
+  bool sources_smoothed_ = false;            // smooth_sources done for the step's sources
+  double heat_exchange_number_ = 0;          // of the last exchange
   std::optional<cfd::LeastSquaresGradient> gradients_;  // for GasAtParticle::linear
   GasSlopes slopes_;
   std::vector<double> feature_heat_;
