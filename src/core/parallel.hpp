@@ -10,11 +10,22 @@
 
 #include <omp.h>
 
+#include <utility>
+
 namespace ember {
 
 // Whether a parallel region entered here would have a team of more than one thread.
 inline bool team_would_share() {
   return omp_get_max_threads() > 1 && omp_get_active_level() < omp_get_max_active_levels();
+}
+
+// The calling thread's part [first, second) of [0, n), in thread order, inside a parallel region:
+// contiguous ranges, so that work joined in thread order is in index order.
+template <class Index>
+std::pair<Index, Index> thread_range(Index n) {
+  const auto t = static_cast<Index>(omp_get_thread_num());
+  const auto threads = static_cast<Index>(omp_get_num_threads());
+  return {n * t / threads, n * (t + 1) / threads};
 }
 
 template <class Index, class Body>

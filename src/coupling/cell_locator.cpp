@@ -114,11 +114,8 @@ CellLocator::NearFaces CellLocator::near_faces(int cell, const Vec2& centre, dou
   const auto c = static_cast<std::size_t>(cell);
   for (std::uint32_t k = edge_offsets_[c]; k < edge_offsets_[c + 1]; ++k) {
     if (!(signed_distance(edges_[k], centre) < reach)) continue;
-    if (near.count == kMaxNearFaces) {
-      near.count = kMaxNearFaces + 1;  // too many to list
-      return near;
-    }
-    near.edge[static_cast<std::size_t>(near.count++)] = k;
+    near.add(k);
+    if (!near.all_listed()) return near;
   }
   find_beyond(cell, centre, reach, near);
   return near;
@@ -171,12 +168,7 @@ CellLocator::Disk CellLocator::locate_disk(int hint, const Vec2& centre, double 
         const double d = signed_distance(edges_[k], centre);
         crossing.consider(d, edges_[k], static_cast<int>(k));
         strictly = strictly && d > 0;
-        if (!(d < reach) || near.count > kMaxNearFaces) continue;
-        if (near.count == kMaxNearFaces) {
-          near.count = kMaxNearFaces + 1;  // too many to list
-        } else {
-          near.edge[static_cast<std::size_t>(near.count++)] = k;
-        }
+        if (d < reach) near.add(k);
       }
       if (!crossing.inside()) {
         cell = crossing.across;  // -1: out through the boundary, the grid decides

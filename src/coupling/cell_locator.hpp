@@ -41,6 +41,13 @@ class CellLocator {
     std::array<int, kMaxNearFaces> beyond{};
     int count = 0;  // kMaxNearFaces + 1: more than that, none used (locate_near walks on all)
     [[nodiscard]] bool all_listed() const { return count <= kMaxNearFaces; }
+    void add(std::uint32_t e) {  // a face within reach, in the cell's order
+      if (count < kMaxNearFaces) {
+        edge[static_cast<std::size_t>(count++)] = e;
+      } else {
+        count = kMaxNearFaces + 1;  // too many to list
+      }
+    }
   };
   [[nodiscard]] NearFaces near_faces(int cell, const Vec2& centre, double reach) const;
   // locate_near(cell, p) for a point p within `reach` of `centre`, with near = near_faces(cell,

@@ -273,11 +273,10 @@ void CoupledSolver::smooth_gas_temperature() {
   for (double& v : smoothed_temperature_) v += smoothing_reference_temperature_;
 }
 
-void CoupledSolver::finish_gas_sources() {
+void CoupledSolver::finish_gas_sources(bool smoothed) {
   const auto nc = static_cast<std::size_t>(mesh_->n_cells());
   const CellSmoothing* smoothing = void_fraction_.smoothing();
-  if (smoothing && !sources_smoothed_) smooth_sources(*smoothing, false);
-  sources_smoothed_ = false;
+  if (smoothing && !smoothed) smooth_sources(*smoothing, false);
   // The heat reaches the gas explicitly, at T^n (so the first law holds to round-off): stable
   // while a cell's gas takes longer than a step to reach its particles' temperature,
   // K dt / (alpha rho_f c_f) < 1 with K = sum w h A / V.
@@ -472,11 +471,11 @@ void CoupledSolver::step() {
   seconds_.exchange += clock.seconds();
   clock.restart();
   const int threads = omp_get_max_threads();
-  if (threads >= 2 && energy_ && void_fraction_.smoothing()) {
-    // The exchange's sources smoothed here on both threads, not on the gas's alone beside the
-    // DEM (finish_gas_sources): the gas's part is the longer one.
+  // With two threads the exchange's sources are smoothed here on both, not on the gas's alone
+  // beside the DEM (finish_gas_sources): the gas's part is the longer one.
+  const bool smoothed_here = threads >= 2 && energy_ && void_fraction_.smoothing();
+  if (smoothed_here) {
     smooth_sources(*void_fraction_.smoothing(), true);
-    sources_smoothed_ = true;
     seconds_.gas_sources += clock.seconds();
     clock.restart();
   }
@@ -488,7 +487,7 @@ void CoupledSolver::step() {
     compute_void_fraction();
     seconds_.locate_and_void_fraction += part_clock.seconds();
     part_clock.restart();
-    finish_gas_sources();
+    finish_gas_sources(false);
     seconds_.gas_sources += part_clock.seconds();
     part_clock.restart();
     advance_flow();
@@ -600,7 +599,7 @@ void CoupledSolver::step() {
               // The DEM stops waiting for the gas however the gas's part ends.
               const SetOnExit done{gas_done, gas_stage};
               Stopwatch gas_clock;
-              finish_gas_sources();
+              finish_gas_sources(smoothed_here);
               sources_seconds = gas_clock.seconds();
               gas_clock.restart();
               advance_flow();

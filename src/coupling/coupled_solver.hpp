@@ -203,8 +203,9 @@ class CoupledSolver {
   // change of the gas temperature.
   void smooth_gas_temperature();
   // The gas's side of the exchange, beside the DEM: the cell sources smoothed, checked and
-  // loaded into the gas solvers, ahead of step 4.
-  void finish_gas_sources();
+  // loaded into the gas solvers, ahead of step 4; `smoothed`: smooth_sources was done for
+  // them already, at the step's start on both threads.
+  void finish_gas_sources(bool smoothed);
   // With two_threads, the force and the heat side by side on a team of two.
   void smooth_sources(const CellSmoothing& smoothing, bool two_threads);
   // Step 3 from sub-step `done` on; once *stop is set it stops before a sub-step or between two
@@ -247,7 +248,6 @@ class CoupledSolver {
   // fraction's is the void fraction's own: the two may be smoothed at once).
   CellSmoothing::Work smoothing_work_;
   CellSmoothing::Work heat_smoothing_work_;  // the heat's, beside the force's (smooth_sources)
-  bool sources_smoothed_ = false;            // smooth_sources done for the step's sources
   double heat_exchange_number_ = 0;          // of the last exchange
   std::optional<cfd::LeastSquaresGradient> gradients_;  // for GasAtParticle::linear
   GasSlopes slopes_;

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "coupling/nusselt/ranz_marshall.hpp"
 
 namespace ember::coupling {
@@ -208,9 +209,8 @@ void exchange_all_particles(const ExchangeInputs& in, dem::ParticleStore2& p,
   const std::size_t n = p.size();
 #pragma omp parallel if (n >= 2048)
   {
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    const auto threads = static_cast<std::size_t>(omp_get_num_threads());
-    exchange_particles(in, n * t / threads, n * (t + 1) / threads, p, sources);
+    const auto [first, last] = thread_range(n);
+    exchange_particles(in, first, last, p, sources);
   }
 }
 

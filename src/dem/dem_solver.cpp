@@ -314,7 +314,7 @@ void fill_lists(std::size_t n, const Visit& visit, std::vector<std::uint32_t>& o
     if (buffers.size() < nt) buffers.resize(nt);
     std::vector<std::uint32_t>& own = buffers[t];
     ListWriter out(own);
-    const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
+    const auto [begin, end] = thread_range(n);
     for (std::size_t i = begin; i < end; ++i) {
       visit(i, out);
       offsets[i + 1] = static_cast<std::uint32_t>(out.size());  // from the buffer's start
@@ -544,8 +544,8 @@ void DemSolver::drift() {
   if (n >= kThreadedMin && team_would_share()) {
 #pragma omp parallel reduction(max : max_d2) reduction(&& : one_kind)
     {
-      const std::ptrdiff_t t = omp_get_thread_num(), nt = omp_get_num_threads();
-      kick_and_drift(n * t / nt, n * (t + 1) / nt, max_d2, one_kind);
+      const auto [first, last] = thread_range(n);
+      kick_and_drift(first, last, max_d2, one_kind);
     }
   } else {
     kick_and_drift(0, n, max_d2, one_kind);
@@ -1174,8 +1174,8 @@ bool DemSolver::compute_loads_with(const Law& law, double dt, bool finish_step,
   if (n >= kThreadedMin && team_would_share()) {  // as the kick and drift
 #pragma omp parallel
     {
-      const std::ptrdiff_t t = omp_get_thread_num(), nt = omp_get_num_threads();
-      finish(n * t / nt, n * (t + 1) / nt);
+      const auto [first, last] = thread_range(n);
+      finish(first, last);
     }
   } else {
     finish(0, n);
