@@ -109,7 +109,7 @@ struct GasConfig {
   std::string energy_convection;      // the same, for the energy equation
   std::int64_t outer_iterations = 1;  // SIMPLEC iterations per time step
   double velocity_relaxation = 1.0;
-  double momentum_tolerance = 1e-8;  // relative residual of the linear solvers
+  double momentum_tolerance = 1e-6;  // relative residual of the linear solvers
   double pressure_tolerance = 1e-8;
   std::string pressure_solver;  // linear solver registry name (cfd/linear_solver.hpp)
   std::string momentum_solver;  // the same, for the momentum equations

@@ -434,9 +434,10 @@ std::vector<KeySpec> build_case_schema() {
        .type = K::number,
        .presence = P::defaulted,
        .description = "relative residual at which the momentum, k, epsilon and energy solvers "
-                      "stop [-]",
+                      "stop [-]; 1e-6 changes the gas alone round the tube by under 0.01% "
+                      "(docs/results.md, \"Cost\", session 24)",
        .range = greater_than(0),
-       .default_value = 1e-8,
+       .default_value = 1e-6,
        .bind = member(&CaseConfig::gas, &GasConfig::momentum_tolerance)},
       {.path = "gas.pressure_tolerance",
        .type = K::number,
