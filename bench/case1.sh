@@ -9,7 +9,9 @@
 # bed on two threads (once, some 6 minutes; kept as runs/bench/case1_developed_<key>), and each
 # run resumes a copy of its checkpoint for the window. A 20 s run spends nearly all its time in
 # a developed bed, where the DEM is cheaper than in the packed start (fewer contacts) and the
-# gas is the longer side (docs/results.md, "Cost", session 20).
+# gas is the longer side (docs/results.md, "Cost", session 20). The gas's work varies with the
+# bed's state: the first 0.02 s from 1.5 s read some 5% quicker than 0.2 s do (session 24), so
+# quote windows of 0.1 s or more, and a full run for the target.
 #
 # With --repeat N each thread count runs N times, interleaved (1 2 1 2 ...), and the median of
 # the simulated seconds per wall hour and of each part's share is printed after the runs.
