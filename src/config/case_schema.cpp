@@ -434,7 +434,7 @@ std::vector<KeySpec> build_case_schema() {
        .type = K::number,
        .presence = P::defaulted,
        .description = "relative residual at which the momentum, k, epsilon and energy solvers "
-                      "stop [-]; 1e-6 changes the gas alone round the tube by under 0.01% "
+                      "stop [-]; 1e-6 against 1e-8 moves the gas alone's tube-averaged h by 0.02% "
                       "(docs/results.md, \"Cost\", session 24)",
        .range = greater_than(0),
        .default_value = 1e-6,
